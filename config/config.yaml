@@ -1,0 +1,38 @@
+# Paper resolution. One block per experiment; the key is the rule name, the
+# result file results/<chapter>/<key>.nc, the table and the figure it feeds.
+ch2:
+  model1_fixed:          # Fig 2.1: schemes (2.10), (2.12), singular kernel, fixed delta
+    model: "I"
+    kernel: singular
+    schemes: [1, 2]
+    delta: 0.2
+    N: [160, 320, 640, 1280]
+    c_dt: 0.25
+  model1_ac:             # Fig 2.2: delta = 4h, sqrt(h), h^2
+    model: "I"
+    kernel: singular
+    schemes: [1, 2]
+    paths: ["4h", "sqrt_h", "h2"]
+    N: [320, 640, 1280, 2560]
+    c_dt: 0.25
+  model2_fixed:          # Fig 2.3: schemes (2.21), (2.23), B-spline, fixed delta_bar
+    model: "II"
+    kernel: bspline
+    schemes: [1, 2]
+    delta: 0.2
+    N: [160, 320, 640, 1280]
+    c_dt: 0.125
+  model2_ac:             # Fig 2.4
+    model: "II"
+    kernel: bspline
+    schemes: [1, 2]
+    paths: ["4h", "sqrt_h", "h2"]
+    N: [320, 640, 1280, 2560]
+    c_dt: 0.125
+  model_comparison:      # Fig 2.5: Model I with the one-sided B-spline kernel against model2_ac
+    model: "I"
+    kernel: bspline_onesided
+    schemes: [1, 2]
+    paths: ["4h", "sqrt_h", "h2"]
+    N: [320, 640, 1280, 2560]
+    c_dt: 0.125
