@@ -1,0 +1,28 @@
+"""Chapter-2 speed summary from the result files (no recomputation)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from ..io import open_result
+
+
+def benchmark_table(paths, out_csv) -> pd.DataFrame:
+    """One row per run: experiment, model, path, scheme, N, steps, interactions,
+    run time and ns per interaction; plus the experiment's total wall time."""
+    rows = []
+    for p in paths:
+        ds = open_result(p)
+        name = ds.attrs["experiment"]
+        df = ds[["run_time", "interactions", "ns_per_interaction"]].to_dataframe().reset_index()
+        df["n_steps"] = df["N"].map(dict(zip(ds.N.values, ds.n_steps.values))) \
+            if "n_steps" in ds else None
+        df.insert(0, "experiment", name)
+        df["experiment_wall_time_s"] = ds.attrs["wall_time_s"]
+        rows.append(df)
+    out = pd.concat(rows, ignore_index=True)
+    Path(out_csv).parent.mkdir(parents=True, exist_ok=True)
+    out.to_csv(out_csv, index=False, float_format="%.6g")
+    return out

@@ -1,0 +1,197 @@
+"""Chapter-2 experiments (thesis section 2.3): one ``run(cfg)`` for all five.
+
+Config block (see ``workflow/schemas/ch2.schema.yaml``)::
+
+    model: "I" | "II"; kernel: singular | bspline_onesided | bspline
+    schemes: [1, 2]; N: [...]; c_dt: 0.25; T: 1.0
+    delta: 0.2              # fixed horizon, error against the nonlocal solution
+    paths: [4h, sqrt_h, h2] # AC refinement paths, error against the local solution
+
+``delta`` is the support radius: delta for the singular kernel, delta_bar = 2 delta
+for the B-spline kernels (notes item 4).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from ..io import open_result
+from ..rates import series_rows
+from . import sources
+from .kernels import get_kernel
+from .schemes import simulate
+
+PATHS = {"4h": lambda h: 4.0 * h, "sqrt_h": math.sqrt, "h2": lambda h: h * h}
+PATH_LABELS = {"4h": r"$\delta = 4h$", "sqrt_h": r"$\delta = \sqrt{h}$", "h2": r"$\delta = h^2$"}
+EQUATIONS = {("I", 1): "(2.10)", ("I", 2): "(2.12)", ("II", 1): "(2.21)", ("II", 2): "(2.23)"}
+FIGURES = {"model1_fixed": "Figure 2.1", "model1_ac": "Figure 2.2", "model2_fixed": "Figure 2.3",
+           "model2_ac": "Figure 2.4", "model_comparison": "Figure 2.5"}
+ORDER_WINDOW = (0.8, 1.2)   # least-squares order accepted as "first order"
+MODEL_KERNELS = {"I": ("singular", "bspline_onesided"), "II": ("bspline",)}
+
+
+def cfl_limit(model: str, T: float = 1.0, mu: float = sources.MU) -> float:
+    """Largest c_dt = dt/h allowed by Lemma 2 (Model I) or Lemma 6 (Model II).
+
+    The smallest spacing on [0, T] is at least h e^{-T} (dx(T)/dx0 >= e^{-T},
+    attained at x0 = pi), so dt mu / (h e^{-T}) <= 1, resp. 2 dt mu / (h e^{-T}) <= 1."""
+    return math.exp(-T) / (mu if model == "I" else 2.0 * mu)
+
+
+def n_steps(h: float, c_dt: float, T: float) -> int:
+    """n_steps = ceil(T / (c_dt h)) so that the run ends exactly at T (notes item 11)."""
+    return int(math.ceil(T / (c_dt * h) - 1e-12))
+
+
+def check(name: str, cfg: dict) -> None:
+    """Constraints the schema cannot express; raises ValueError naming the key."""
+    model, kernel = cfg["model"], cfg["kernel"]
+    if kernel not in MODEL_KERNELS[model]:
+        raise ValueError(f"kernel={kernel!r} is not a Model {model} kernel "
+                         f"(use one of {MODEL_KERNELS[model]})")
+    T = cfg.get("T", 1.0)
+    limit = cfl_limit(model, T)
+    if cfg["c_dt"] > limit and not cfg.get("allow_unstable", False):
+        lemma = "Lemma 2" if model == "I" else "Lemma 6"
+        raise ValueError(f"c_dt={cfg['c_dt']} exceeds the CFL bound {limit:.4f} of {lemma} "
+                         f"(mu = 4/3, min spacing h e^-T); set allow_unstable: true to run anyway")
+    if "delta" in cfg and cfg["delta"] >= math.pi:
+        raise ValueError(f"delta={cfg['delta']} must be smaller than pi (half the period)")
+    if name == "model_comparison" and model != "I":
+        raise ValueError("model_comparison computes Model I and reuses model2_ac for Model II")
+
+
+def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_dt: float,
+                 T: float, local: bool) -> dict:
+    """One particle run; returns error, dt, n_steps, interactions and run time."""
+    kernel = get_kernel(kernel_name)
+    if local:
+        polys = [sources.local_source()]
+    elif model == "I":
+        polys = [sources.model1_source(kernel, R, scheme, +1),
+                 sources.model1_source(kernel, R, scheme, -1)]
+    else:
+        polys = [sources.model2_source(kernel, R, scheme)]
+    coef = sources.coefficients(polys)
+    h = 2.0 * math.pi / N
+    steps = n_steps(h, c_dt, T)
+    dt = T / steps
+    x0 = h * np.arange(N)
+    t0 = time.perf_counter()
+    x, u, count = simulate(x0, steps, dt, 1 if model == "I" else 2, scheme, R, kernel.code,
+                           sources.MU, coef)
+    wall = time.perf_counter() - t0
+    err = float(np.max(np.abs(u - np.cos(x - T))))
+    return {"error": err, "dt": dt, "n_steps": steps, "interactions": count, "run_time": wall}
+
+
+def _warmup():
+    # compile (or load from cache) before timing
+    simulate(np.linspace(0, 6, 8), 1, 0.01, 1, 1, 0.5, 0, 1.0, np.zeros((2, 3, 3), complex))
+    simulate(np.linspace(0, 6, 8), 1, 0.01, 2, 1, 0.5, 2, 1.0, np.zeros((2, 3, 3), complex))
+
+
+def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:
+    Ns = np.asarray(cfg["N"], int)
+    schemes = np.asarray(cfg["schemes"], int)
+    T, c_dt = cfg.get("T", 1.0), cfg["c_dt"]
+    h = 2 * np.pi / Ns
+    fixed = "delta" in cfg
+    paths = ["fixed"] if fixed else list(cfg["paths"])
+    shape = (len(paths), len(schemes), len(Ns))
+    out = {k: np.zeros(shape) for k in ("error", "run_time", "interactions")}
+    delta = np.zeros((len(paths), len(Ns)))
+    for p, path in enumerate(paths):
+        for n, N in enumerate(Ns):
+            delta[p, n] = cfg["delta"] if fixed else PATHS[path](h[n])
+            for s, scheme in enumerate(schemes):
+                r = simulate_run(model, kernel, int(scheme), int(N), delta[p, n], c_dt, T,
+                                 local=not fixed)
+                for k in out:
+                    out[k][p, s, n] = r[k]
+    steps = np.array([n_steps(hh, c_dt, T) for hh in h])
+    dims = ("path", "scheme", "N")
+    ds = xr.Dataset(
+        {
+            "error": (dims, out["error"], {"long_name": "max_j |U_j^N - u(x_j(T), T)|"}),
+            "run_time": (dims, out["run_time"], {"units": "s", "long_name": "time stepping wall time"}),
+            "interactions": (dims, out["interactions"],
+                             {"long_name": "particle-neighbour interactions summed over steps"}),
+            "delta": (("path", "N"), delta,
+                      {"long_name": "support radius: delta (Model I singular) or delta_bar"}),
+            "h": ("N", h, {"long_name": "initial spacing 2 pi / N"}),
+            "dt": ("N", T / steps),
+            "n_steps": ("N", steps),
+        },
+        coords={"path": paths, "scheme": schemes, "N": Ns},
+    )
+    ds["ns_per_interaction"] = 1e9 * ds.run_time / ds.interactions
+    ds.ns_per_interaction.attrs["units"] = "ns"
+    return ds.squeeze("path", drop=True) if fixed else ds
+
+
+def run(cfg: dict, inputs=()) -> xr.Dataset:
+    """Run every (path, scheme, N) of one chapter-2 experiment.
+
+    Returns a Dataset with ``error(scheme, N)`` (fixed horizon) or
+    ``error(path, scheme, N)`` (AC paths), and for the comparison run
+    ``error(model, path, scheme, N)``, with h, delta, dt and run times."""
+    _warmup()
+    ds = _model_dataset(cfg, cfg["model"], cfg["kernel"])
+    eqs = [EQUATIONS[(cfg["model"], int(s))] for s in cfg["schemes"]]
+    reference = "nonlocal solution (nonlocal source)" if "delta" in cfg else \
+        "local solution (local source)"
+    ds.attrs["error_against"] = reference
+    if inputs:                                # model_comparison: Model II from model2_ac
+        other = open_result(inputs[0])
+        ds2, how = _reuse_or_rerun(cfg, other)
+        per_run = ["error", "run_time", "interactions", "ns_per_interaction"]
+        both = xr.concat([ds[per_run], ds2[per_run]], dim=xr.DataArray(["I", "II"], dims="model"),
+                         join="exact")
+        ds = xr.merge([both, ds.drop_vars(per_run)], join="exact", compat="override")
+        ds.attrs["model_II_from"] = how
+        eqs += ["(2.21)", "(2.23)"]
+    ds.attrs["thesis_reproduces"] = (f"schemes {', '.join(eqs)}; kernel {cfg['kernel']}; "
+                                     f"section 2.3")
+    return ds
+
+
+def _reuse_or_rerun(cfg: dict, other: xr.Dataset):
+    import json
+
+    o = json.loads(other.attrs["config_json"])
+    same = (o.get("N") == cfg["N"] and o.get("paths") == cfg.get("paths")
+            and o.get("schemes") == cfg["schemes"] and o.get("c_dt") == cfg["c_dt"]
+            and o.get("T", 1.0) == cfg.get("T", 1.0))
+    if same:
+        return other, "reused results/ch2/model2_ac.nc (same N, paths, schemes, c_dt, T)"
+    ds2 = _model_dataset({**cfg, "model": "II", "kernel": "bspline"}, "II", "bspline")
+    return ds2, "recomputed: model2_ac config differs from model_comparison"
+
+
+def rate_table(ds: xr.Dataset) -> pd.DataFrame:
+    """Observed and least-squares orders against h (fixed) or max(h, delta) (AC paths)."""
+    rows = []
+    models = ds.model.values if "model" in ds.dims else [None]
+    paths = ds.path.values if "path" in ds.dims else [None]
+    for m in models:
+        for p in paths:
+            for s in ds.scheme.values:
+                sel = {k: v for k, v in (("model", m), ("path", p), ("scheme", s)) if v is not None}
+                e = ds.error.sel(sel).values
+                if p is None:
+                    x, xname = ds.h.values, "h"
+                else:
+                    d = ds.delta.sel(path=p).values
+                    x, xname = np.maximum(ds.h.values, d), "max(h, delta)"
+                series = {"model": m, "path": p, "scheme": int(s)}
+                series = {k: v for k, v in series.items() if v is not None}
+                for r in series_rows(series, x, e, 1.0, ORDER_WINDOW, xname):
+                    r["N"] = int(ds.N.values[r["level"]])
+                    rows.append(r)
+    return pd.DataFrame(rows)

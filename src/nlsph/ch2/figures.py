@@ -1,0 +1,82 @@
+"""Figures 2.1-2.5 from the chapter-2 result files (no numerics here)."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..plotting import reference_slope
+from .experiments import PATH_LABELS
+
+SCHEME_EQ = {"I": {1: "(2.10)", 2: "(2.12)"}, "II": {1: "(2.21)", 2: "(2.23)"}}
+MARKERS = {1: "o", 2: "s"}
+
+
+def _fixed(ds, model, title):
+    fig, ax = plt.subplots()
+    for s in ds.scheme.values:
+        e = ds.error.sel(scheme=s).values
+        ax.loglog(ds.h, e, marker=MARKERS[int(s)], label=f"Scheme {int(s)} {SCHEME_EQ[model][int(s)]}")
+    reference_slope(ax, ds.h.values, ds.error.sel(scheme=ds.scheme.values[0]).values, 1.0)
+    delta = float(ds.delta) if ds.delta.ndim == 0 else float(ds.delta.values.ravel()[0])
+    dname = r"\delta" if model == "I" else r"\bar\delta"
+    ax.set(xlabel="$h$", ylabel=r"$\max_j |U_j^N - u(x_j(T),T)|$",
+           title=f"{title}: fixed horizon ${dname} = {delta:g}$, error against the nonlocal solution")
+    ax.legend()
+    return fig
+
+
+def _ac(ds, model, title, sel=None):
+    fig, axes = plt.subplots(1, ds.sizes["path"], figsize=(4.0 * ds.sizes["path"], 3.8), squeeze=False)
+    sel = sel or {}
+    for ax, p in zip(axes[0], ds.path.values):
+        x = np.maximum(ds.h.values, ds.delta.sel(path=p).values)
+        for s in ds.scheme.values:
+            e = ds.error.sel(path=p, scheme=s, **sel).values
+            ax.loglog(x, e, marker=MARKERS[int(s)], label=f"Scheme {int(s)} {SCHEME_EQ[model][int(s)]}")
+        reference_slope(ax, x, ds.error.sel(path=p, scheme=ds.scheme.values[0], **sel).values, 1.0)
+        ax.set(xlabel=r"$\max(h, \delta)$", title=PATH_LABELS[str(p)].replace(
+            r"\delta", r"\delta" if model == "I" else r"\bar\delta"))
+        ax.legend()
+    axes[0, 0].set_ylabel("$L^\\infty$ error against the local solution")
+    fig.suptitle(title)
+    return fig
+
+
+def fig2_1(ds):
+    """Figure 2.1: Model I, singular kernel, delta = 0.2, first order in h."""
+    return _fixed(ds, "I", "Fig. 2.1 (Model I)")
+
+
+def fig2_2(ds):
+    """Figure 2.2: Model I, AC paths delta = 4h, sqrt(h), h^2; order 1 in max(h, delta)."""
+    return _ac(ds, "I", "Fig. 2.2: Model I (singular kernel), asymptotic compatibility")
+
+
+def fig2_3(ds):
+    """Figure 2.3: Model II, B-spline kernel, delta_bar = 0.2."""
+    return _fixed(ds, "II", "Fig. 2.3 (Model II)")
+
+
+def fig2_4(ds):
+    """Figure 2.4: Model II, AC paths in delta_bar."""
+    return _ac(ds, "II", "Fig. 2.4: Model II (B-spline kernel), asymptotic compatibility")
+
+
+def fig2_5(ds):
+    """Figure 2.5: Model I (one-sided B-spline) against Model II, per AC path; m1/m2 as in the thesis."""
+    fig, axes = plt.subplots(1, ds.sizes["path"], figsize=(4.0 * ds.sizes["path"], 3.8), squeeze=False)
+    styles = {"I": "-", "II": "--"}
+    for ax, p in zip(axes[0], ds.path.values):
+        x = np.maximum(ds.h.values, ds.delta.sel(path=p).values)
+        for m in ds.model.values:
+            for s in ds.scheme.values:
+                e = ds.error.sel(model=m, path=p, scheme=s).values
+                ax.loglog(x, e, ls=styles[str(m)], marker=MARKERS[int(s)],
+                          label=f"m{1 if m == 'I' else 2} scheme {int(s)} {SCHEME_EQ[str(m)][int(s)]}")
+        reference_slope(ax, x, ds.error.sel(model="II", path=p, scheme=1).values, 1.0)
+        ax.set(xlabel=r"$\max(h, \bar\delta)$", title=PATH_LABELS[str(p)].replace(r"\delta", r"\bar\delta"))
+        ax.legend()
+    axes[0, 0].set_ylabel("$L^\\infty$ error against the local solution")
+    fig.suptitle("Fig. 2.5: Model I (m1, one-sided B-spline) vs Model II (m2), $\\Delta t = h/8$")
+    return fig

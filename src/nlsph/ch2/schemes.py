@@ -1,0 +1,234 @@
+"""Compiled particle schemes of chapter 2 on the periodic cell [0, 2 pi).
+
+A run is "positions at t_n, weights for these positions, one forward-Euler
+update": the weights W^L_{k,j} (eq. 2.5) and W_{j,j+k}, N_{j,delta} (section 2.2.2)
+are recomputed every step from exact cell integrals, because the particles move.
+
+Particles are ordered and stay ordered (exact trajectories of dx/dt = sin x), so
+the neighbours of particle j are j +- k, with distances unwrapped across 2 pi.
+
+Velocity fields (section 2.3): c(x) = cos(2x)/3, b(x) = sin(x), c_hat = c - b.
+The source is f(x, t) = Re sum_k C_k(t) exp(i k x) with
+C_k(t) = sum_m coef[side, k + K, m] exp(i (m - 1) t), built by ``sources.py``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+TWO_PI = 2.0 * math.pi
+
+
+@numba.njit(cache=True, inline="always")
+def _rho(s):
+    if s <= 1.0:
+        return (2.0 / 3.0) * (1.0 - 1.5 * s * s + 0.75 * s * s * s)
+    if s <= 2.0:
+        t = 2.0 - s
+        return t * t * t / 6.0
+    return 0.0
+
+
+@numba.njit(cache=True, inline="always")
+def _rho_int(s):
+    # int_0^s rho
+    if s <= 1.0:
+        return (2.0 / 3.0) * (s - 0.5 * s**3 + 0.1875 * s**4)
+    if s <= 2.0:
+        t = 2.0 - s
+        return 0.6875 * (2.0 / 3.0) + (1.0 - t**4) / 24.0
+    return 0.5
+
+
+@numba.njit(cache=True, inline="always")
+def moment_cdf(a, R, code):
+    """P(a) = int_0^min(a,R) r eta(r) dr of the Model I kernels (P(R) = 1)."""
+    a = min(a, R)
+    if code == 0:                      # eta = 1/(R r): r eta = 1/R  (notes item 6)
+        return a / R
+    d = 0.5 * R                        # -2 d/dr(rho(r/d)/d): by parts
+    s = a / d
+    return -2.0 * s * _rho(s) + 2.0 * _rho_int(s)
+
+
+@numba.njit(cache=True, inline="always")
+def antisym_cdf(a, R):
+    """F(a) = int_0^min(a,R) w(z) dz of the Model II B-spline kernel (notes item 4)."""
+    d = 0.5 * R
+    return (2.0 / 3.0 - _rho(min(a, R) / d)) / d
+
+
+@numba.njit(cache=True)
+def positions(s0, c0, t, x):
+    """Exact trajectories x(t) = 2 atan2(sin(x0/2) e^t, cos(x0/2)) (notes item 1)."""
+    et = math.exp(t)
+    for j in range(s0.size):
+        x[j] = 2.0 * math.atan2(s0[j] * et, c0[j])
+
+
+@numba.njit(cache=True)
+def _source(x, t, coef, side, out):
+    # f_j = Re sum_k C_k(t) z_j^k with z_j = exp(i x_j); coef[s, k+K, m] multiplies exp(i(m-1)t)
+    K = (coef.shape[1] - 1) // 2
+    et = np.array([complex(math.cos(t), -math.sin(t)), 1.0 + 0.0j,
+                   complex(math.cos(t), math.sin(t))])
+    C = np.zeros((coef.shape[0], coef.shape[1]), dtype=np.complex128)
+    for s in range(coef.shape[0]):
+        for k in range(coef.shape[1]):
+            for m in range(3):
+                C[s, k] += coef[s, k, m] * et[m]
+    for j in range(x.size):
+        s = side[j]
+        z = complex(math.cos(x[j]), math.sin(x[j]))
+        zk = 1.0 + 0.0j
+        acc = C[s, K].real
+        for k in range(1, K + 1):
+            zk *= z
+            # real f: the k and -k terms are conjugate-symmetric up to rounding
+            acc += (C[s, K + k] * zk).real + (C[s, K - k] * zk.conjugate()).real
+        out[j] = acc
+
+
+@numba.njit(cache=True, fastmath=True)
+def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
+    """One step of (2.10) (scheme 1) or (2.12) (scheme 2); returns interactions used.
+
+    xe, ue, be, che: positions (unwrapped), u, b = sin x and c_hat over three periods
+    (entry n + j is particle j); cx: cos x at the particles."""
+    n = cx.size
+    count = 0
+    for j in range(n):
+        m = n + j
+        xj = xe[m]
+        s = 1 if side[j] == 0 else -1          # side 0: c_hat > 0, upwind neighbours on the left
+        uj, bj, chj = ue[m], be[m], che[m]
+        acc = 0.0
+        prev = 0.0                              # P(d_{k-1})
+        d = s * (xj - xe[m - s])
+        k = 1
+        while True:
+            dn = s * (xj - xe[m - s * (k + 1)]) if k < n - 1 else np.inf
+            last = not (d <= R and dn <= R)     # k = L(j) >= 1 (definition after eq. 2.5)
+            P = 1.0 if last else moment_cdf(d, R, code)
+            W = (P - prev) / d                  # W^L_{k,j} of eq. (2.5)
+            prev = P
+            i = m - s * k
+            if scheme == 1:
+                acc += (chj * uj - che[i] * ue[i]) * W
+            else:
+                acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * W
+            count += 1
+            if last:
+                break
+            d = dn
+            k += 1
+        acc *= s
+        if scheme == 1:
+            acc += cx[j] * uj                  # b'(x_j) u_j
+        un[j] = uj - dt * acc + dt * f[j]
+    return count
+
+
+@numba.njit(cache=True, fastmath=True)
+def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un):
+    """One step of (2.21) (scheme 1) or (2.23) (scheme 2); returns interactions used.
+
+    xe, ue, che, she: positions (unwrapped), u and cos, sin of HALF the unwrapped
+    positions over three periods (entry n + j is particle j); cx: cos x.  b and c_hat
+    at the midpoint (x_j + x_i)/2 follow exactly from the half angles:
+    sin(mid) = sin(x_j/2) cos(x_i/2) + cos(x_j/2) sin(x_i/2), cos(2 mid) = 1 - 2 sin^2(mid).
+    """
+    n = un.size
+    count = 0
+    FR = antisym_cdf(R, R)
+    for j in range(n):
+        m = n + j
+        xj, uj, cj, sj = xe[m], ue[m], che[m], she[m]
+        A = 0.0
+        B = 0.0
+        D = 0.0
+        Nj = 0.0
+        reach = 0.0
+        for s in (1, -1):                       # right neighbours, then left
+            prev = 0.0
+            d = s * (xe[m + s] - xj)
+            k = 1
+            while True:
+                dn = s * (xe[m + s * (k + 1)] - xj) if k < n - 1 else np.inf
+                last = not (d <= R and dn <= R)   # k = r_j or l_j
+                F = FR if last else antisym_cdf(d, R)
+                W = F - prev                      # |W_{j,j+sk}|; the sign s is applied below
+                prev = F
+                i = m + s * k
+                bm = sj * che[i] + cj * she[i]    # b = sin at the midpoint
+                chm = (1.0 - 2.0 * bm * bm) / 3.0 - bm
+                A += s * chm * (uj + ue[i]) * W
+                B += s * bm * W
+                D += (ue[i] - uj) / d * W
+                Nj += d * W
+                count += 1
+                if last:
+                    reach = max(reach, d)
+                    break
+                d = dn
+                k += 1
+        visc = mu * max(R, reach)                 # mu max{delta_bar, x_j - x_{j-l}, x_{j+r} - x_j}
+        if scheme == 1:
+            op = cx[j] * uj + (A - visc * D) / Nj
+        else:
+            op = 2.0 * B / Nj * uj + (A - visc * D) / Nj
+        un[j] = uj - dt * op + dt * f[j]
+    return count
+
+
+@numba.njit(cache=True)
+def simulate(x0, n_steps, dt, model, scheme, R, code, mu, coef):
+    """Run n_steps of forward Euler from u0 = cos(x0); return (x(T), U^N, interactions).
+
+    model: 1 or 2; scheme: 1 or 2 of that model's subsection; coef: source
+    coefficients, shape (2, 2K+1, 3), side 0 for c_hat > 0 and side 1 otherwise
+    (Model II and local sources use side 0 only)."""
+    n = x0.size
+    s0 = np.sin(0.5 * x0)
+    c0 = np.cos(0.5 * x0)
+    x = x0.copy()
+    xe = np.empty(3 * n)
+    u = np.cos(x0)
+    un = np.empty(n)
+    f = np.empty(n)
+    ue = np.empty(3 * n)
+    cx = np.empty(n)
+    be = np.empty(3 * n)
+    che = np.empty(3 * n)
+    hce = np.empty(3 * n)
+    hse = np.empty(3 * n)
+    side = np.zeros(n, dtype=np.int64)
+    count = 0
+    for step in range(n_steps):
+        t = step * dt
+        positions(s0, c0, t, x)
+        for j in range(n):
+            c, sn = math.cos(x[j]), math.sin(x[j])
+            chat = (2.0 * c * c - 1.0) / 3.0 - sn     # c_hat = cos(2x)/3 - sin x
+            side[j] = 0 if (model == 2 or chat > 0.0) else 1
+            cx[j] = c
+            hc, hs = math.cos(0.5 * x[j]), math.sin(0.5 * x[j])
+            for p in range(3):
+                xe[p * n + j] = x[j] + (p - 1) * TWO_PI
+                ue[p * n + j] = u[j]
+                be[p * n + j] = sn
+                che[p * n + j] = chat
+                sign = 1.0 if p == 1 else -1.0              # half angle of x -+ 2 pi
+                hce[p * n + j] = sign * hc
+                hse[p * n + j] = sign * hs
+        _source(x, t, coef, side, f)
+        if model == 1:
+            count += _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un)
+        else:
+            count += _model2_update(xe, ue, hce, hse, cx, R, mu, scheme, dt, f, un)
+        u, un = un, u
+    positions(s0, c0, n_steps * dt, x)
+    return x, u, count
