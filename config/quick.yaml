@@ -1,11 +1,11 @@
 # Small sizes for the tests and CI: same experiments, fewer and coarser levels.
 ch2:
-  model1_fixed:
-    model: "I"
+  model1_fixed:          # the finest three paper levels: below N = 320 Model I at
+    model: "I"           # delta = 0.2 is pre-asymptotic (observed orders 0.63-0.74)
     kernel: singular
     schemes: [1, 2]
     delta: 0.2
-    N: [80, 160, 320]
+    N: [320, 640, 1280]
     c_dt: 0.25
   model1_ac:
     model: "I"

@@ -27,8 +27,20 @@ def reference_slope(ax, x, err, order: float, label: str | None = None, **kw):
     return ax.loglog(x, c * x**order, label=label or f"slope {order:g}", **kw)
 
 
+def tidy_log_axes(fig) -> None:
+    """Drop minor tick labels on log axes (they collide on short decades)."""
+    from matplotlib.ticker import NullFormatter
+
+    for ax in fig.axes:
+        if ax.get_xscale() == "log":
+            ax.xaxis.set_minor_formatter(NullFormatter())
+        if ax.get_yscale() == "log":
+            ax.yaxis.set_minor_formatter(NullFormatter())
+
+
 def save(fig, pdf_path, png_path=None) -> None:
     """Save a figure as PDF (and PNG), then close it."""
+    tidy_log_axes(fig)
     pdf_path = Path(pdf_path)
     pdf_path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(pdf_path)

@@ -1,7 +1,13 @@
 # Chapter 2: Model I / Model II particle schemes (thesis section 2.3, Figures 2.1-2.5).
 # One rule per experiment, named as its config key; its table and figure rules follow.
 CH2 = chapter_config("ch2", "ch2.schema.yaml", "nlsph.ch2.experiments")
-CODE_CH2 = code_hash("ch2", "io.py")
+# Each job hashes only the sources it runs, so editing figures.py redraws figures only.
+CODE_CH2 = {
+    "run": code_hash("ch2/kernels.py", "ch2/schemes.py", "ch2/sources.py", "ch2/experiments.py", "io.py"),
+    "table": code_hash("ch2/experiments.py", "rates.py"),
+    "figure": code_hash("ch2/figures.py", "ch2/experiments.py", "plotting.py", "nlsph.mplstyle"),
+    "benchmark": code_hash("ch2/benchmark.py"),
+}
 CH2_FIGURES = {
     "model1_fixed": "fig2_1",
     "model1_ac": "fig2_2",
@@ -25,7 +31,7 @@ for _name in CH2:
         params:
             module="nlsph.ch2.experiments",
             cfg=CH2[_name],
-            code=CODE_CH2,
+            code=CODE_CH2["run"],
         log: f"results/logs/{_name}.log"
         benchmark: f"results/benchmarks/{_name}.tsv"
         script: "../scripts/run_experiment.py"
@@ -38,7 +44,7 @@ for _name in CH2:
             module="nlsph.ch2.experiments",
             function="rate_table",
             title=f"{_name}: observed orders (thesis {CH2_FIGURES[_name].replace('fig2_', 'Figure 2.')})",
-            code=CODE_CH2,
+            code=CODE_CH2["table"],
         script: "../scripts/make_table.py"
 
     rule:
@@ -48,14 +54,14 @@ for _name in CH2:
         params:
             module="nlsph.ch2.figures",
             function=CH2_FIGURES[_name],
-            code=CODE_CH2,
+            code=CODE_CH2["figure"],
         script: "../scripts/make_figure.py"
 
 
 rule benchmark_ch2:
     input: expand("results/ch2/{name}.nc", name=CH2)
     output: "results/benchmarks/ch2.csv"
-    params: code=CODE_CH2
+    params: code=CODE_CH2["benchmark"]
     script: "../scripts/benchmark_ch2.py"
 
 

@@ -20,18 +20,30 @@ def code_hash(*parts):
     for part in parts:
         path = SRC / part
         files = sorted(path.rglob("*.py")) if path.is_dir() else [path]
+        if not files or not all(f.is_file() for f in files):
+            raise ValueError(f"code_hash: no source file at {path}")
         for f in files:
             h.update(f.relative_to(SRC).as_posix().encode())
             h.update(f.read_bytes())
     return h.hexdigest()[:16]
 
 
+def canonical(block):
+    """Config block with keys sorted recursively: reordering keys in a YAML file must
+    not look like a parameter change to Snakemake."""
+    if isinstance(block, dict):
+        return {k: canonical(block[k]) for k in sorted(block)}
+    if isinstance(block, list):
+        return [canonical(v) for v in block]
+    return block
+
+
 def chapter_config(chapter, schema, module=None):
-    """Validate config[chapter] (schema, then module.check) and return it."""
+    """Validate config[chapter] (schema, then module.check); return it with sorted keys."""
     validate_chapter(config, chapter, SCHEMAS / schema, module)
     if chapter in config:
         validate(config[chapter], str(SCHEMAS / schema))
-    return config.get(chapter, {})
+    return canonical(config.get(chapter, {}))
 
 
 def figure_outputs(stem):

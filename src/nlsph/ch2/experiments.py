@@ -83,8 +83,8 @@ def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_
     dt = T / steps
     x0 = h * np.arange(N)
     t0 = time.perf_counter()
-    x, u, count = simulate(x0, steps, dt, 1 if model == "I" else 2, scheme, R, kernel.code,
-                           sources.MU, coef)
+    x, u, count = simulate(x0, np.cos(x0), steps, dt, 1 if model == "I" else 2, scheme, R, kernel.code,
+                           sources.MU, coef, sources.FIELDS)
     wall = time.perf_counter() - t0
     err = float(np.max(np.abs(u - np.cos(x - T))))
     return {"error": err, "dt": dt, "n_steps": steps, "interactions": count, "run_time": wall}
@@ -92,8 +92,9 @@ def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_
 
 def _warmup():
     # compile (or load from cache) before timing
-    simulate(np.linspace(0, 6, 8), 1, 0.01, 1, 1, 0.5, 0, 1.0, np.zeros((2, 3, 3), complex))
-    simulate(np.linspace(0, 6, 8), 1, 0.01, 2, 1, 0.5, 2, 1.0, np.zeros((2, 3, 3), complex))
+    for model, code in ((1, 0), (2, 2)):
+        simulate(np.linspace(0, 6, 8), np.zeros(8), 1, 0.01, model, 1, 0.5, code, 1.0,
+                 np.zeros((2, 3, 3), complex), sources.FIELDS)
 
 
 def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:

@@ -7,7 +7,9 @@ are recomputed every step from exact cell integrals, because the particles move.
 Particles are ordered and stay ordered (exact trajectories of dx/dt = sin x), so
 the neighbours of particle j are j +- k, with distances unwrapped across 2 pi.
 
-Velocity fields (section 2.3): c(x) = cos(2x)/3, b(x) = sin(x), c_hat = c - b.
+Velocity fields: c(x) = c0 + c2 cos(2x) and b(x) = b1 sin(x), given as
+``fields = (c0, c2, b1)``; section 2.3 uses (0, 1/3, 1).  b1 = 0 gives stationary
+particles (used by the maximum-principle test with constant c).
 The source is f(x, t) = Re sum_k C_k(t) exp(i k x) with
 C_k(t) = sum_m coef[side, k + K, m] exp(i (m - 1) t), built by ``sources.py``.
 """
@@ -62,9 +64,9 @@ def antisym_cdf(a, R):
 
 
 @numba.njit(cache=True)
-def positions(s0, c0, t, x):
-    """Exact trajectories x(t) = 2 atan2(sin(x0/2) e^t, cos(x0/2)) (notes item 1)."""
-    et = math.exp(t)
+def positions(s0, c0, t, x, b1=1.0):
+    """Exact trajectories of dx/dt = b1 sin x: x(t) = 2 atan2(sin(x0/2) e^{b1 t}, cos(x0/2)) (notes 1)."""
+    et = math.exp(b1 * t)
     for j in range(s0.size):
         x[j] = 2.0 * math.atan2(s0[j] * et, c0[j])
 
@@ -92,6 +94,56 @@ def _source(x, t, coef, side, out):
         out[j] = acc
 
 
+@numba.njit(cache=True, inline="always")
+def model1_weights(xe, m, s, R, code, W):
+    """Model I weights W^L_{k,j} (thesis eq. 2.5) of the particle at xe[m], upwind side s.
+
+    s = +1 uses the left neighbours xe[m - k] (c_hat > 0), s = -1 the right ones.
+    Writes W[k-1] for k = 1..L(j) and returns L(j) = max(max{l: d_l <= R}, 1).
+    W_k d_k = P(d_k) - P(d_{k-1}) with P the first-moment cdf, and P(R) = 1 for k = L,
+    so sum_k d_k W_k = 1 (Remark 2) and W_1 = 1/d_1 when d_1 > R (Remark 1)."""
+    n = W.size
+    xj = xe[m]
+    prev = 0.0
+    d = s * (xj - xe[m - s])
+    k = 1
+    while True:
+        dn = s * (xj - xe[m - s * (k + 1)]) if k < n - 1 else np.inf
+        last = not (d <= R and dn <= R)
+        P = 1.0 if last else moment_cdf(d, R, code)
+        W[k - 1] = (P - prev) / d
+        prev = P
+        if last:
+            return k
+        d = dn
+        k += 1
+
+
+@numba.njit(cache=True, inline="always")
+def model2_weights(xe, m, s, R, W):
+    """Model II weights W_{j,j+sk} (section 2.2.2) on side s = +1 (right) or -1 (left).
+
+    Writes the signed weights W[k-1], k = 1..r_j (or l_j), and returns r_j (l_j).
+    W_{j,j+k} = F(d_k) - F(d_{k-1}) (+ the tail to delta_bar for the last k) with F
+    the cdf of w, negated on the left by antisymmetry."""
+    n = W.size
+    xj = xe[m]
+    FR = antisym_cdf(R, R)
+    prev = 0.0
+    d = s * (xe[m + s] - xj)
+    k = 1
+    while True:
+        dn = s * (xe[m + s * (k + 1)] - xj) if k < n - 1 else np.inf
+        last = not (d <= R and dn <= R)
+        F = FR if last else antisym_cdf(d, R)
+        W[k - 1] = s * (F - prev)
+        prev = F
+        if last:
+            return k
+        d = dn
+        k += 1
+
+
 @numba.njit(cache=True, fastmath=True)
 def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     """One step of (2.10) (scheme 1) or (2.12) (scheme 2); returns interactions used.
@@ -99,41 +151,30 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     xe, ue, be, che: positions (unwrapped), u, b = sin x and c_hat over three periods
     (entry n + j is particle j); cx: cos x at the particles."""
     n = cx.size
+    W = np.empty(n)
     count = 0
     for j in range(n):
         m = n + j
-        xj = xe[m]
         s = 1 if side[j] == 0 else -1          # side 0: c_hat > 0, upwind neighbours on the left
         uj, bj, chj = ue[m], be[m], che[m]
+        L = model1_weights(xe, m, s, R, code, W)
         acc = 0.0
-        prev = 0.0                              # P(d_{k-1})
-        d = s * (xj - xe[m - s])
-        k = 1
-        while True:
-            dn = s * (xj - xe[m - s * (k + 1)]) if k < n - 1 else np.inf
-            last = not (d <= R and dn <= R)     # k = L(j) >= 1 (definition after eq. 2.5)
-            P = 1.0 if last else moment_cdf(d, R, code)
-            W = (P - prev) / d                  # W^L_{k,j} of eq. (2.5)
-            prev = P
+        for k in range(1, L + 1):
             i = m - s * k
             if scheme == 1:
-                acc += (chj * uj - che[i] * ue[i]) * W
+                acc += (chj * uj - che[i] * ue[i]) * W[k - 1]
             else:
-                acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * W
-            count += 1
-            if last:
-                break
-            d = dn
-            k += 1
+                acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * W[k - 1]
+        count += L
         acc *= s
         if scheme == 1:
-            acc += cx[j] * uj                  # b'(x_j) u_j
+            acc += cx[j] * uj                  # b'(x_j) u_j  (cx holds b')
         un[j] = uj - dt * acc + dt * f[j]
     return count
 
 
 @numba.njit(cache=True, fastmath=True)
-def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un):
+def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     """One step of (2.21) (scheme 1) or (2.23) (scheme 2); returns interactions used.
 
     xe, ue, che, she: positions (unwrapped), u and cos, sin of HALF the unwrapped
@@ -141,9 +182,10 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un):
     at the midpoint (x_j + x_i)/2 follow exactly from the half angles:
     sin(mid) = sin(x_j/2) cos(x_i/2) + cos(x_j/2) sin(x_i/2), cos(2 mid) = 1 - 2 sin^2(mid).
     """
+    c0, c2, b1 = fields[0], fields[1], fields[2]
     n = un.size
+    W = np.empty(n)
     count = 0
-    FR = antisym_cdf(R, R)
     for j in range(n):
         m = n + j
         xj, uj, cj, sj = xe[m], ue[m], che[m], she[m]
@@ -153,31 +195,23 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un):
         Nj = 0.0
         reach = 0.0
         for s in (1, -1):                       # right neighbours, then left
-            prev = 0.0
-            d = s * (xe[m + s] - xj)
-            k = 1
-            while True:
-                dn = s * (xe[m + s * (k + 1)] - xj) if k < n - 1 else np.inf
-                last = not (d <= R and dn <= R)   # k = r_j or l_j
-                F = FR if last else antisym_cdf(d, R)
-                W = F - prev                      # |W_{j,j+sk}|; the sign s is applied below
-                prev = F
+            K = model2_weights(xe, m, s, R, W)
+            for k in range(1, K + 1):
                 i = m + s * k
-                bm = sj * che[i] + cj * she[i]    # b = sin at the midpoint
-                chm = (1.0 - 2.0 * bm * bm) / 3.0 - bm
-                A += s * chm * (uj + ue[i]) * W
-                B += s * bm * W
-                D += (ue[i] - uj) / d * W
-                Nj += d * W
-                count += 1
-                if last:
-                    reach = max(reach, d)
-                    break
-                d = dn
-                k += 1
+                dx = xe[i] - xj
+                Wk = W[k - 1]
+                sm = sj * che[i] + cj * she[i]    # sin of the midpoint
+                bm = b1 * sm
+                chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
+                A += chm * (uj + ue[i]) * Wk
+                B += bm * Wk
+                D += (ue[i] - uj) / dx * Wk
+                Nj += dx * Wk                     # N_{j,delta}
+            count += K
+            reach = max(reach, s * (xe[m + s * K] - xj))
         visc = mu * max(R, reach)                 # mu max{delta_bar, x_j - x_{j-l}, x_{j+r} - x_j}
         if scheme == 1:
-            op = cx[j] * uj + (A - visc * D) / Nj
+            op = b1 * cx[j] * uj + (A - visc * D) / Nj
         else:
             op = 2.0 * B / Nj * uj + (A - visc * D) / Nj
         un[j] = uj - dt * op + dt * f[j]
@@ -185,18 +219,19 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un):
 
 
 @numba.njit(cache=True)
-def simulate(x0, n_steps, dt, model, scheme, R, code, mu, coef):
-    """Run n_steps of forward Euler from u0 = cos(x0); return (x(T), U^N, interactions).
+def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):
+    """Run n_steps of forward Euler from U^0 = u0 at x0; return (x(T), U^N, interactions).
 
     model: 1 or 2; scheme: 1 or 2 of that model's subsection; coef: source
     coefficients, shape (2, 2K+1, 3), side 0 for c_hat > 0 and side 1 otherwise
-    (Model II and local sources use side 0 only)."""
+    (Model II and local sources use side 0 only); fields = (c0, c2, b1)."""
+    c0, c2, b1 = fields[0], fields[1], fields[2]
     n = x0.size
     s0 = np.sin(0.5 * x0)
-    c0 = np.cos(0.5 * x0)
+    h0 = np.cos(0.5 * x0)
     x = x0.copy()
     xe = np.empty(3 * n)
-    u = np.cos(x0)
+    u = u0.copy()
     un = np.empty(n)
     f = np.empty(n)
     ue = np.empty(3 * n)
@@ -209,17 +244,17 @@ def simulate(x0, n_steps, dt, model, scheme, R, code, mu, coef):
     count = 0
     for step in range(n_steps):
         t = step * dt
-        positions(s0, c0, t, x)
+        positions(s0, h0, t, x, b1)
         for j in range(n):
             c, sn = math.cos(x[j]), math.sin(x[j])
-            chat = (2.0 * c * c - 1.0) / 3.0 - sn     # c_hat = cos(2x)/3 - sin x
+            chat = c0 + c2 * (2.0 * c * c - 1.0) - b1 * sn     # c_hat = c - b
             side[j] = 0 if (model == 2 or chat > 0.0) else 1
-            cx[j] = c
+            cx[j] = b1 * c                                     # b'(x_j)
             hc, hs = math.cos(0.5 * x[j]), math.sin(0.5 * x[j])
             for p in range(3):
                 xe[p * n + j] = x[j] + (p - 1) * TWO_PI
                 ue[p * n + j] = u[j]
-                be[p * n + j] = sn
+                be[p * n + j] = b1 * sn
                 che[p * n + j] = chat
                 sign = 1.0 if p == 1 else -1.0              # half angle of x -+ 2 pi
                 hce[p * n + j] = sign * hc
@@ -228,7 +263,7 @@ def simulate(x0, n_steps, dt, model, scheme, R, code, mu, coef):
         if model == 1:
             count += _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un)
         else:
-            count += _model2_update(xe, ue, hce, hse, cx, R, mu, scheme, dt, f, un)
+            count += _model2_update(xe, ue, hce, hse, cx, R, mu, scheme, dt, f, un, fields)
         u, un = un, u
-    positions(s0, c0, n_steps * dt, x)
+    positions(s0, h0, n_steps * dt, x, b1)
     return x, u, count

@@ -30,6 +30,7 @@ Poly = dict
 U = {(1, -1): 0.5, (-1, 1): 0.5}                  # cos(x - t)
 C = {(2, 0): 1 / 6, (-2, 0): 1 / 6}               # cos(2x)/3
 B = {(1, 0): -0.5j, (-1, 0): 0.5j}                # sin x
+FIELDS = np.array([0.0, 1.0 / 3.0, 1.0])          # c = c0 + c2 cos 2x, b = b1 sin x
 MU = 4.0 / 3.0                                    # ||c - b||_inf, attained at x = pi/2 (notes 8)
 
 
