@@ -11,7 +11,8 @@ from ..io import open_result
 
 def benchmark_table(paths, out_csv) -> pd.DataFrame:
     """One row per run: experiment, model, path, scheme, N, steps, interactions,
-    run time and ns per interaction; plus the experiment's total wall time."""
+    run time and ns per interaction; plus the experiment's total wall time and
+    whether the row was reused from another experiment's file (not recomputed)."""
     rows = []
     for p in paths:
         ds = open_result(p)
@@ -20,6 +21,9 @@ def benchmark_table(paths, out_csv) -> pd.DataFrame:
         df["n_steps"] = df["N"].map(dict(zip(ds.N.values, ds.n_steps.values))) \
             if "n_steps" in ds else None
         df.insert(0, "experiment", name)
+        # Model II of the comparison is read from model2_ac, not recomputed
+        df["reused"] = (df["model"] == "II") & ds.attrs.get("model_II_from", "").startswith(
+            "reused") if "model" in df else False
         df["experiment_wall_time_s"] = ds.attrs["wall_time_s"]
         rows.append(df)
     out = pd.concat(rows, ignore_index=True)
