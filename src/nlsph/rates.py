@@ -50,9 +50,9 @@ def write_table(df: pd.DataFrame, csv_path, md_path=None, title: str = "") -> No
 
 def to_markdown(df: pd.DataFrame, title: str = "") -> str:
     """A plain Markdown table (no extra dependency)."""
-    def fmt(v):
+    def fmt(v, col):
         if isinstance(v, (bool, np.bool_)):
-            return "pass" if v else "FAIL"
+            return ("pass" if v else "FAIL") if col == "pass" else ("yes" if v else "no")
         if isinstance(v, (float, np.floating)):
             return "" if np.isnan(v) else f"{v:.4g}"
         return str(v)
@@ -60,5 +60,6 @@ def to_markdown(df: pd.DataFrame, title: str = "") -> str:
     cols = list(df.columns)
     lines = [f"# {title}", ""] if title else []
     lines += ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    lines += ["| " + " | ".join(fmt(v) for v in row) + " |" for row in df.itertuples(index=False)]
+    lines += ["| " + " | ".join(fmt(v, c) for v, c in zip(row, cols)) + " |"
+              for row in df.itertuples(index=False)]
     return "\n".join(lines) + "\n"

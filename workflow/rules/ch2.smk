@@ -58,6 +58,17 @@ for _name in CH2:
         script: "../scripts/make_figure.py"
 
 
+rule model_comparison_accuracy:
+    input: "results/ch2/model_comparison.nc"
+    output: **table_outputs("model_comparison_accuracy")
+    params:
+        module="nlsph.ch2.experiments",
+        function="accuracy_table",
+        title="Figure 2.5: is Model II more accurate than Model I?",
+        code=CODE_CH2["table"],
+    script: "../scripts/make_table.py"
+
+
 rule benchmark_ch2:
     input: expand("results/ch2/{name}.nc", name=CH2)
     output: "results/benchmarks/ch2.csv"
@@ -69,4 +80,5 @@ ALL_TARGETS.extend(
     [f"figures/{CH2_FIGURES[n]}.{ext}" for n in CH2 for ext in ("pdf", "png")]
     + [f"results/tables/{n}.{ext}" for n in CH2 for ext in ("csv", "md")]
     + ["results/benchmarks/ch2.csv"]
+    + (["results/tables/model_comparison_accuracy.csv"] if "model_comparison" in CH2 else [])
 )

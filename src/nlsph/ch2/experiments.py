@@ -196,3 +196,14 @@ def rate_table(ds: xr.Dataset) -> pd.DataFrame:
                     r["N"] = int(ds.N.values[r["level"]])
                     rows.append(r)
     return pd.DataFrame(rows)
+
+
+def accuracy_table(ds: xr.Dataset) -> pd.DataFrame:
+    """Figure 2.5's claim, computed: per path, scheme and N, error of Model I and II and
+    whether Model II is the more accurate one."""
+    e = ds.error
+    df = xr.Dataset({"error_model_I": e.sel(model="I", drop=True),
+                     "error_model_II": e.sel(model="II", drop=True)}).to_dataframe().reset_index()
+    df["ratio_I_over_II"] = df.error_model_I / df.error_model_II
+    df["model_II_more_accurate"] = df.error_model_II < df.error_model_I
+    return df
