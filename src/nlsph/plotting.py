@@ -27,15 +27,24 @@ def reference_slope(ax, x, err, order: float, label: str | None = None, **kw):
     return ax.loglog(x, c * x**order, label=label or f"slope {order:g}", **kw)
 
 
+def caption(fig, text: str) -> None:
+    """A one-line caption under the axes saying what the thesis figure shows."""
+    fig.text(0.5, -0.02, text, ha="center", va="top", fontsize=7, wrap=True)
+
+
 def tidy_log_axes(fig) -> None:
-    """Drop minor tick labels on log axes (they collide on short decades)."""
-    from matplotlib.ticker import NullFormatter
+    """Minor tick labels on log axes only at mantissas 2 and 5 (compact, no collisions)."""
+    from matplotlib.ticker import FuncFormatter
+
+    def label(v, _pos):
+        m = v / 10 ** np.floor(np.log10(v) + 1e-9)
+        return f"{v:.0e}".replace("e-0", "e-").replace("e+0", "e") if round(m) in (2, 5) else ""
 
     for ax in fig.axes:
-        if ax.get_xscale() == "log":
-            ax.xaxis.set_minor_formatter(NullFormatter())
-        if ax.get_yscale() == "log":
-            ax.yaxis.set_minor_formatter(NullFormatter())
+        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+            if scale == "log":
+                axis.set_minor_formatter(FuncFormatter(label))
+                axis.set_tick_params(which="minor", labelsize=7)
 
 
 def save(fig, pdf_path, png_path=None) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..plotting import reference_slope
+from ..plotting import caption, reference_slope
 from .experiments import PATH_LABELS
 
 SCHEME_EQ = {"I": {1: "(2.10)", 2: "(2.12)"}, "II": {1: "(2.21)", 2: "(2.23)"}}
@@ -45,22 +45,34 @@ def _ac(ds, model, title, sel=None):
 
 def fig2_1(ds):
     """Figure 2.1: Model I, singular kernel, delta = 0.2, first order in h."""
-    return _fixed(ds, "I", "Fig. 2.1 (Model I)")
+    fig = _fixed(ds, "I", "Fig. 2.1 (Model I)")
+    caption(fig, "Thesis Fig. 2.1: Model I schemes (2.10), (2.12) with the singular kernel 1/(delta z), "
+            "delta = 0.2 fixed, dt = h/4; expected first order in h (Theorems 2, 3).")
+    return fig
 
 
 def fig2_2(ds):
     """Figure 2.2: Model I, AC paths delta = 4h, sqrt(h), h^2; order 1 in max(h, delta)."""
-    return _ac(ds, "I", "Fig. 2.2: Model I (singular kernel), asymptotic compatibility")
+    fig = _ac(ds, "I", "Fig. 2.2: Model I (singular kernel), asymptotic compatibility")
+    caption(fig, "Thesis Fig. 2.2: error against the local solution along delta = 4h, sqrt(h), h^2; "
+            "each panel has its own horizontal scale max(h, delta); expected first order (Theorems 2, 3).")
+    return fig
 
 
 def fig2_3(ds):
     """Figure 2.3: Model II, B-spline kernel, delta_bar = 0.2."""
-    return _fixed(ds, "II", "Fig. 2.3 (Model II)")
+    fig = _fixed(ds, "II", "Fig. 2.3 (Model II)")
+    caption(fig, "Thesis Fig. 2.3: Model II schemes (2.21), (2.23), cubic B-spline kernel with support "
+            "delta_bar = 0.2, dt = h/8; expected first order in h (Theorems 5, 6).")
+    return fig
 
 
 def fig2_4(ds):
     """Figure 2.4: Model II, AC paths in delta_bar."""
-    return _ac(ds, "II", "Fig. 2.4: Model II (B-spline kernel), asymptotic compatibility")
+    fig = _ac(ds, "II", "Fig. 2.4: Model II (B-spline kernel), asymptotic compatibility")
+    caption(fig, "Thesis Fig. 2.4: error against the local solution along delta_bar = 4h, sqrt(h), h^2; "
+            "expected first order in max(h, delta_bar) (Theorems 5, 6).")
+    return fig
 
 
 def fig2_5(ds):
@@ -79,4 +91,6 @@ def fig2_5(ds):
         ax.legend()
     axes[0, 0].set_ylabel("$L^\\infty$ error against the local solution")
     fig.suptitle("Fig. 2.5: Model I (m1, one-sided B-spline) vs Model II (m2), $\\Delta t = h/8$")
+    caption(fig, "Thesis Fig. 2.5: the thesis finds Model II more accurate except for delta = sqrt(h) "
+            "with the fully nonlocal schemes; see results/tables/model_comparison_accuracy.md.")
     return fig
