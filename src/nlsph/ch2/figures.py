@@ -26,17 +26,21 @@ def _fixed(ds, model, title):
     return fig
 
 
-def _ac(ds, model, title, sel=None):
+def _ac(ds, title, models, bar):
+    """One panel per AC path; a line per (model, scheme); x = max(h, delta)."""
     fig, axes = plt.subplots(1, ds.sizes["path"], figsize=(4.0 * ds.sizes["path"], 3.8), squeeze=False)
-    sel = sel or {}
+    d = r"\bar\delta" if bar else r"\delta"
     for ax, p in zip(axes[0], ds.path.values):
         x = np.maximum(ds.h.values, ds.delta.sel(path=p).values)
-        for s in ds.scheme.values:
-            e = ds.error.sel(path=p, scheme=s, **sel).values
-            ax.loglog(x, e, marker=MARKERS[int(s)], label=f"Scheme {int(s)} {SCHEME_EQ[model][int(s)]}")
-        reference_slope(ax, x, ds.error.sel(path=p, scheme=ds.scheme.values[0], **sel).values, 1.0)
-        ax.set(xlabel=r"$\max(h, \delta)$", title=PATH_LABELS[str(p)].replace(
-            r"\delta", r"\delta" if model == "I" else r"\bar\delta"))
+        for m in models:
+            err = ds.error.sel(model=m) if "model" in ds.dims else ds.error
+            for s in ds.scheme.values:
+                tag = f"m{1 if m == 'I' else 2} scheme" if len(models) > 1 else "Scheme"
+                ax.loglog(x, err.sel(path=p, scheme=s).values, ls="-" if m == "I" else "--",
+                          marker=MARKERS[int(s)], label=f"{tag} {int(s)} {SCHEME_EQ[m][int(s)]}")
+        ref = ds.error.sel(model=models[-1]) if "model" in ds.dims else ds.error
+        reference_slope(ax, x, ref.sel(path=p, scheme=ds.scheme.values[0]).values, 1.0)
+        ax.set(xlabel=rf"$\max(h, {d})$", title=PATH_LABELS[str(p)].replace(r"\delta", d))
         ax.legend()
     axes[0, 0].set_ylabel("$L^\\infty$ error against the local solution")
     fig.suptitle(title)
@@ -53,7 +57,7 @@ def fig2_1(ds):
 
 def fig2_2(ds):
     """Figure 2.2: Model I, AC paths delta = 4h, sqrt(h), h^2; order 1 in max(h, delta)."""
-    fig = _ac(ds, "I", "Fig. 2.2: Model I (singular kernel), asymptotic compatibility")
+    fig = _ac(ds, "Fig. 2.2: Model I (singular kernel), asymptotic compatibility", ["I"], False)
     caption(fig, "Thesis Fig. 2.2: error against the local solution along delta = 4h, sqrt(h), h^2; "
             "each panel has its own horizontal scale max(h, delta); expected first order (Theorems 2, 3).")
     return fig
@@ -69,7 +73,7 @@ def fig2_3(ds):
 
 def fig2_4(ds):
     """Figure 2.4: Model II, AC paths in delta_bar."""
-    fig = _ac(ds, "II", "Fig. 2.4: Model II (B-spline kernel), asymptotic compatibility")
+    fig = _ac(ds, "Fig. 2.4: Model II (B-spline kernel), asymptotic compatibility", ["II"], True)
     caption(fig, "Thesis Fig. 2.4: error against the local solution along delta_bar = 4h, sqrt(h), h^2; "
             "expected first order in max(h, delta_bar) (Theorems 5, 6).")
     return fig
@@ -77,20 +81,8 @@ def fig2_4(ds):
 
 def fig2_5(ds):
     """Figure 2.5: Model I (one-sided B-spline) against Model II, per AC path; m1/m2 as in the thesis."""
-    fig, axes = plt.subplots(1, ds.sizes["path"], figsize=(4.0 * ds.sizes["path"], 3.8), squeeze=False)
-    styles = {"I": "-", "II": "--"}
-    for ax, p in zip(axes[0], ds.path.values):
-        x = np.maximum(ds.h.values, ds.delta.sel(path=p).values)
-        for m in ds.model.values:
-            for s in ds.scheme.values:
-                e = ds.error.sel(model=m, path=p, scheme=s).values
-                ax.loglog(x, e, ls=styles[str(m)], marker=MARKERS[int(s)],
-                          label=f"m{1 if m == 'I' else 2} scheme {int(s)} {SCHEME_EQ[str(m)][int(s)]}")
-        reference_slope(ax, x, ds.error.sel(model="II", path=p, scheme=1).values, 1.0)
-        ax.set(xlabel=r"$\max(h, \bar\delta)$", title=PATH_LABELS[str(p)].replace(r"\delta", r"\bar\delta"))
-        ax.legend()
-    axes[0, 0].set_ylabel("$L^\\infty$ error against the local solution")
-    fig.suptitle("Fig. 2.5: Model I (m1, one-sided B-spline) vs Model II (m2), $\\Delta t = h/8$")
+    fig = _ac(ds, "Fig. 2.5: Model I (m1, one-sided B-spline) vs Model II (m2), $\\Delta t = h/8$",
+              ["I", "II"], True)
     caption(fig, "Thesis Fig. 2.5: the thesis finds Model II more accurate except for delta = sqrt(h) "
             "with the fully nonlocal schemes; see results/tables/model_comparison_accuracy.md.")
     return fig
