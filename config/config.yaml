@@ -36,3 +36,24 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [320, 640, 1280, 2560]
     c_dt: 0.125
+ch4_1d:
+  dirichlet_1d:          # Props 9-11: error(method, delta), discretization_error(method, delta)
+    deltas: [0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant, linear]
+    m: [16, 32, 64]      # delta/h, refinement at fixed delta
+    beta_max: 1.5
+    profile_xi_max: 4.0
+  dirichlet_1d_hypotheses:   # (A2), (A3), (A2s), comparison principle, Prop 8
+    deltas: [0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant, linear]
+    m: 16
+    dense_max: 1400
+    power_iterations: 40
+  dirichlet_1d_truncation:   # Lemma 20
+    deltas: [0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant, linear]
+    n_xi: 300
+    n_bulk: 2001

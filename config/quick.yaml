@@ -35,3 +35,24 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [160, 320, 640]
     c_dt: 0.125
+ch4_1d:
+  dirichlet_1d:
+    deltas: [0.1, 0.05, 0.025, 0.0125]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant, linear]
+    m: [8, 16, 32]
+    beta_max: 1.5
+    profile_xi_max: 4.0
+  dirichlet_1d_hypotheses:
+    deltas: [0.1, 0.05, 0.025]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant, linear]
+    m: 8
+    dense_max: 400
+    power_iterations: 20
+  dirichlet_1d_truncation:
+    deltas: [0.1, 0.05, 0.025, 0.0125]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant, linear]
+    n_xi: 60
+    n_bulk: 201

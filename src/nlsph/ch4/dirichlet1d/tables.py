@@ -1,0 +1,102 @@
+"""Rate and check tables of the chapter-4 1D experiments (read results only)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from nlsph.rates import series_rows
+
+# Expected orders in delta and the window the least-squares order must fall into.
+# morris_capped has no prediction in the thesis: "as measured" (window None).
+EXPECTED = {
+    "proposed": (2.0, (1.85, 2.15)),       # Proposition 9
+    "constant": (1.0, (0.9, 1.2)),         # Proposition 10
+    "morris": (2.0, (1.85, 2.15)),         # Proposition 11
+    "morris_capped": (np.nan, None),
+}
+DISC_FRACTION = 0.05                       # discretization error must be below 5% of the error
+TRUNC_EXPECTED = {                          # order of max |T| in the layer (Lemma 20 and section 4.2)
+    "proposed": (0.0, (-0.15, 0.15)),
+    "constant": (-1.0, (-1.15, -0.75)),
+    "morris": (0.0, (-0.15, 0.15)),
+    "morris_capped": (np.nan, None),
+}
+
+
+def _rows(series, x, err, expected, window, x_name):
+    if window is None:
+        rows = series_rows(series, x, err, np.nan, (np.nan, np.nan), x_name)
+        for r in rows:
+            r["pass"] = "as measured"
+        return rows
+    return series_rows(series, x, err, expected, window, x_name)
+
+
+def rate_table(ds) -> pd.DataFrame:
+    """Error against delta per (kernel, method) and per inhomogeneous route, with the
+    discretization error, its ratio to the error and its observed order in h."""
+    rows = []
+    delta = ds["delta"].values
+    for kernel in ds["kernel"].values:
+        for method in ds["method"].values:
+            e = ds["error_by_kernel"].sel({"kernel": kernel, "method": method}).values
+            de = ds["discretization_error_by_kernel"].sel({"kernel": kernel, "method": method}).values
+            do = ds["discretization_order"].sel({"kernel": kernel, "method": method}).values
+            exp, win = EXPECTED[str(method)]
+            r = _rows({"case": "homogeneous", "kernel": str(kernel), "method": str(method)},
+                      delta, e, exp, win, "delta")
+            for k, row in enumerate(r):
+                row.update(discretization_error=de[k], disc_ratio=de[k] / e[k],
+                           disc_order_h=do[k], disc_ok=bool(de[k] < DISC_FRACTION * e[k]))
+            rows += r
+        for route in ds["route"].values:
+            e = ds["error_inhomogeneous"].sel({"kernel": kernel, "route": route}).values
+            de = ds["discretization_error_inhomogeneous"].sel({"kernel": kernel, "route": route}).values
+            exp, win = EXPECTED["proposed"]
+            r = _rows({"case": f"inhomogeneous_{route}", "kernel": str(kernel), "method": "proposed"},
+                      delta, e, exp, win, "delta")
+            for k, row in enumerate(r):
+                row.update(discretization_error=de[k], disc_ratio=de[k] / e[k],
+                           disc_order_h=np.nan, disc_ok=bool(de[k] < DISC_FRACTION * e[k]))
+            rows += r
+    return pd.DataFrame(rows)
+
+
+def hypotheses_table(ds) -> pd.DataFrame:
+    """One row per (kernel, method, delta): margins, comparison principle, norms, pass flags."""
+    df = ds.to_dataframe().reset_index()
+    tol = 1e-12
+    df["a2_ok"] = df["a2_row_margin"] >= -tol
+    df["a3_ok"] = df["a3_column_margin"] >= -tol
+    df["a2s_ok"] = np.where(df["method"] == "proposed",
+                            (df["a2s_margin_continuum"] >= -tol) & (df["a2s_margin_discrete"] >= -tol),
+                            np.nan)
+    cmp_ok = df["comparison_min_solution"] > 0
+    dense = df["comparison_inverse_min_rel"].notna()
+    cmp_ok &= ~dense | (df["comparison_inverse_min_rel"] >= -tol)
+    df["comparison_ok"] = cmp_ok
+    df["theorem11_ok"] = np.where(dense, df["theorem11_excess_rel"] <= tol, np.nan)
+    df["norm2_inverse_max_over_delta"] = df.groupby(["kernel", "method"])["norm2_inverse"].transform("max")
+    df["n_nodes"] = df["n_nodes"].astype(int)
+    return df
+
+
+def truncation_table(ds) -> pd.DataFrame:
+    """max |T| in the bulk (expected O(delta^2)) and in the layer (Lemma 20: O(1) for proposed),
+    with the Lemma 20 ratio max |T| / (delta^3 b_delta + delta^2)."""
+    rows = []
+    delta = ds["delta"].values
+    for kernel in ds["kernel"].values:
+        for method in ds["method"].values:
+            sel = dict(kernel=kernel, method=method)
+            ratio = ds["lemma20_ratio"].sel(sel).values
+            for region, var, (exp, win) in (
+                    ("bulk", "truncation_bulk_max", (2.0, (1.85, 2.15))),
+                    ("layer", "truncation_layer_max", TRUNC_EXPECTED[str(method)])):
+                r = _rows({"kernel": str(kernel), "method": str(method), "region": region},
+                          delta, ds[var].sel(sel).values, exp, win, "delta")
+                for k, row in enumerate(r):
+                    row["lemma20_ratio"] = ratio[k]
+                rows += r
+    return pd.DataFrame(rows)

@@ -1,0 +1,67 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  Chapter 4 in 1D (thesis sections 4.1-4.2, issue 4); one block per experiment rule.
+  The experiments' check() adds: 0 < delta < 1/2, m/delta an integer, nested m levels.
+type: object
+propertyNames:
+  enum: [dirichlet_1d, dirichlet_1d_hypotheses, dirichlet_1d_truncation]
+$defs:
+  deltas:
+    type: array
+    minItems: 2
+    uniqueItems: true
+    items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+    description: horizons delta, decreasing
+  methods:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {enum: [proposed, constant, morris, morris_capped]}
+  kernels:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {enum: [constant, linear]}
+  beta_max: {type: number, minimum: 1, default: 1.5, description: "cap of morris_capped (Morris et al. 1997)"}
+properties:
+  dirichlet_1d:
+    type: object
+    additionalProperties: false
+    required: [deltas, methods, kernels, m]
+    properties:
+      deltas: {$ref: "#/$defs/deltas"}
+      methods: {$ref: "#/$defs/methods"}
+      kernels:
+        allOf:
+          - {$ref: "#/$defs/kernels"}
+          - {contains: {const: constant}}
+      m:
+        type: array
+        minItems: 2
+        items: {type: integer, minimum: 4}
+        description: grid levels delta/h at fixed delta (nested); the error is taken on the finest
+      beta_max: {$ref: "#/$defs/beta_max"}
+      profile_xi_max: {type: number, exclusiveMinimum: 0, default: 4.0, description: "profiles on x in [0, xi_max delta]"}
+  dirichlet_1d_hypotheses:
+    type: object
+    additionalProperties: false
+    required: [deltas, methods, kernels, m]
+    properties:
+      deltas: {$ref: "#/$defs/deltas"}
+      methods: {$ref: "#/$defs/methods"}
+      kernels: {$ref: "#/$defs/kernels"}
+      m: {type: integer, minimum: 4, description: "delta/h of the checked matrices"}
+      dense_max: {type: integer, minimum: 0, default: 1500, description: "largest matrix inverted densely"}
+      power_iterations: {type: integer, minimum: 5, default: 40}
+      beta_max: {$ref: "#/$defs/beta_max"}
+  dirichlet_1d_truncation:
+    type: object
+    additionalProperties: false
+    required: [deltas, methods, kernels]
+    properties:
+      deltas: {$ref: "#/$defs/deltas"}
+      methods: {$ref: "#/$defs/methods"}
+      kernels: {$ref: "#/$defs/kernels"}
+      n_xi: {type: integer, minimum: 10, default: 300, description: "profile points on xi = x/delta in (0, 3]"}
+      n_bulk: {type: integer, minimum: 10, default: 2001}
+      beta_max: {$ref: "#/$defs/beta_max"}
