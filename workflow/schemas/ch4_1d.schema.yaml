@@ -10,8 +10,8 @@ $defs:
     type: array
     minItems: 2
     uniqueItems: true
-    items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
-    description: horizons delta, decreasing
+    items: {type: number, exclusiveMinimum: 0}
+    description: "horizons delta (check(): 0 < delta < 1/2, the layers must not overlap)"
   methods:
     type: array
     minItems: 1

@@ -11,7 +11,8 @@ For each (kernel, method, delta), on the grid h = delta/m:
 * comparison principle: the comparison matrix P = M(N) (|N_ii| on the diagonal,
   -|N_ij| off it, the discrete P~_delta of (4.4)) is a Z-matrix; P v = 1 with v > 0
   proves it is a nonsingular M-matrix, i.e. P^-1 >= 0 entrywise (also checked on the
-  dense inverse, with |N^-1| <= P^-1 of Theorem 11, for grids up to ``dense_max`` nodes);
+  dense inverse, with |N^-1| <= P^-1 of Theorem 11, for ``proposed`` on grids up to
+  ``dense_max`` nodes; the other operators are Z-matrices, N = M(N));
 * Proposition 8: ||N^-1|| in the omega-weighted 2-norm (power iteration with the sparse
   LU) and ||P^-1||_inf = max v >= ||N^-1||_inf, against delta.
 
@@ -108,7 +109,7 @@ def check_operator(method, kernel, delta, m, dense_max, iters, beta_max=BETA_MAX
     out["comparison_min_solution"] = v.min()
     out["norm_inf_comparison_inverse"] = v.max()
     out["norm2_inverse"] = _power_norm(S, w, iters)
-    if x.size <= dense_max:
+    if method == "proposed" and x.size <= dense_max:
         Pinv = np.linalg.inv(P.toarray())
         Ninv = np.linalg.inv(S.toarray())
         out["comparison_inverse_min_rel"] = Pinv.min() / Pinv.max()

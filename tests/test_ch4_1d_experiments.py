@@ -1,0 +1,135 @@
+"""Chapter 4 (1D): fitted orders, discretization errors and hypothesis checks on the quick config."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from nlsph.config import ConfigError, validate_chapter
+from nlsph.ch4.dirichlet1d import check, convergence, hypotheses, truncation
+from nlsph.ch4.dirichlet1d.tables import hypotheses_table, rate_table, truncation_table
+from nlsph.rates import lsq_order
+
+REPO = Path(__file__).resolve().parents[1]
+SCHEMA = REPO / "workflow" / "schemas" / "ch4_1d.schema.yaml"
+QUICK = yaml.safe_load((REPO / "config" / "quick.yaml").read_text())["ch4_1d"]
+FULL = yaml.safe_load((REPO / "config" / "config.yaml").read_text())["ch4_1d"]
+
+
+@pytest.fixture(scope="module")
+def conv():
+    return convergence.run(QUICK["dirichlet_1d"])
+
+
+@pytest.fixture(scope="module")
+def hyp():
+    return hypotheses.run(QUICK["dirichlet_1d_hypotheses"])
+
+
+@pytest.fixture(scope="module")
+def trunc():
+    return truncation.run(QUICK["dirichlet_1d_truncation"])
+
+
+# (method, window of the least-squares order in delta): Props 9, 10, 11; the capped
+# variant has no prediction, the window records the measured first order (layer truncation O(1/delta)).
+ORDERS = [("proposed", (1.85, 2.15)), ("constant", (0.9, 1.2)), ("morris", (1.85, 2.15)),
+          ("morris_capped", (0.9, 1.25))]
+
+
+@pytest.mark.parametrize("kernel", ["constant", "linear"])
+@pytest.mark.parametrize("method, window", ORDERS)
+def test_fitted_orders(conv, kernel, method, window):
+    e = conv["error_by_kernel"].sel({"kernel": kernel, "method": method}).values
+    p = lsq_order(conv["delta"].values, e)
+    assert window[0] <= p <= window[1], f"{method}/{kernel}: order {p:.3f} outside {window}"
+
+
+def test_primary_variables_are_the_constant_kernel(conv):
+    assert conv["error"].dims == ("method", "delta")
+    assert conv["discretization_error"].dims == ("method", "delta")
+    assert np.array_equal(conv["error"].values,
+                          conv["error_by_kernel"].sel({"kernel": "constant"}).values)
+
+
+def test_discretization_error_below_5_percent(conv):
+    ratio = conv["discretization_error_by_kernel"] / conv["error_by_kernel"]
+    assert float(ratio.max()) < 0.05
+    ratio = conv["discretization_error_inhomogeneous"] / conv["error_inhomogeneous"]
+    assert float(ratio.max()) < 0.05
+    # the grid differences converge at second order in h (AC quadrature)
+    assert np.all(np.abs(conv["discretization_order"].values - 2) < 0.2)
+
+
+def test_inhomogeneous_routes(conv):
+    assert float(conv["route_difference"].max()) < 1e-9
+    for kernel in conv["kernel"].values:
+        e = conv["error_inhomogeneous"].sel({"kernel": kernel, "route": "modified_gradient"}).values
+        assert 1.85 <= lsq_order(conv["delta"].values, e) <= 2.15
+
+
+def test_endpoint_value_constant_kernel(conv):
+    """Constant kernel: K(1, .) = 0, so a(1) u_delta(1) = f(1), u_delta(1) = f(1) delta^2/3 = 4e delta^2/3."""
+    d = conv["delta"].values
+    u1 = conv["u_profile"].sel({"kernel": "constant", "method": "proposed", "side": "right"}).isel(xi=0)
+    assert np.allclose(u1.values, 4 * np.e * d**2 / 3, rtol=1e-9)
+
+
+def test_rate_table_passes(conv):
+    df = rate_table(conv)
+    judged = df[df["pass"] != "as measured"]
+    assert judged["pass"].astype(bool).all()
+    assert df["disc_ok"].all()
+
+
+def test_hypotheses(hyp):
+    df = hypotheses_table(hyp)
+    assert df["a2_ok"].all() and df["a3_ok"].all() and df["comparison_ok"].all()
+    prop = df[df["method"] == "proposed"]
+    assert prop["a2s_ok"].astype(bool).all()
+    assert (prop["lemma19_constant"] > 0.5).all()
+    dense = prop["theorem11_ok"].notna()
+    assert dense.any() and prop.loc[dense, "theorem11_ok"].astype(bool).all()
+    # Proposition 8: bounded uniformly in delta, close to the local value 1/pi^2
+    assert (df["norm2_inverse"] < 0.12).all() and (df["norm2_inverse"] > 0.095).all()
+
+
+def test_truncation_lemma20(trunc):
+    df = truncation_table(trunc)
+    judged = df[df["pass"] != "as measured"]
+    assert judged["pass"].astype(bool).all()
+    r = trunc["lemma20_ratio"].sel({"method": "proposed"}).values
+    assert (r.max(-1) / r.min(-1) < 1.3).all()
+
+
+@pytest.mark.parametrize("name", ["dirichlet_1d", "dirichlet_1d_hypotheses", "dirichlet_1d_truncation"])
+def test_shipped_configs_validate(name):
+    check(name, QUICK[name])
+    check(name, FULL[name])
+
+
+def _bad(name, **change):
+    cfg = dict(QUICK[name], **change)
+    return {"ch4_1d": {name: cfg}}
+
+
+@pytest.mark.parametrize("change, msg", [
+    (dict(deltas=[-0.1, 0.1]), r"ch4_1d\.dirichlet_1d\.deltas\[0\].*rule dirichlet_1d"),
+    (dict(deltas=[1.0, 0.1]), r"ch4_1d\.dirichlet_1d: delta=1\.0 must be smaller than the domain length 1"),
+    (dict(deltas=[0.625, 0.1]), r"ch4_1d\.dirichlet_1d: delta=0\.625 must be smaller than 1/2"),
+    (dict(m=[2, 4]), r"minimum of 4|does not resolve"),
+    (dict(deltas=[0.03, 0.01]), r"grid does not resolve delta=0\.03.*\(rule dirichlet_1d\)"),
+    (dict(m=[16, 8]), r"must increase"),
+    (dict(kernels=["linear"]), r"kernels"),
+    (dict(methods=["mirror"]), r"methods"),
+])
+def test_config_errors_name_key_and_rule(change, msg):
+    with pytest.raises(ConfigError, match=msg):
+        validate_chapter(_bad("dirichlet_1d", **change), "ch4_1d", SCHEMA,
+                         "nlsph.ch4.dirichlet1d.experiments")
+
+
+def test_check_rejects_delta_not_smaller_than_domain():
+    with pytest.raises(ValueError, match="smaller than the domain length 1"):
+        check("dirichlet_1d_truncation", dict(QUICK["dirichlet_1d_truncation"], deltas=[1.0, 0.1]))
