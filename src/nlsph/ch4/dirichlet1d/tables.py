@@ -63,20 +63,25 @@ def rate_table(ds) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _optional(flag, defined):
+    """Boolean column with NaN where the check does not apply."""
+    return pd.Series([bool(f) if d else np.nan for f, d in zip(flag, defined)], dtype=object,
+                     index=flag.index)
+
+
 def hypotheses_table(ds) -> pd.DataFrame:
     """One row per (kernel, method, delta): margins, comparison principle, norms, pass flags."""
     df = ds.to_dataframe().reset_index()
     tol = 1e-12
     df["a2_ok"] = df["a2_row_margin"] >= -tol
     df["a3_ok"] = df["a3_column_margin"] >= -tol
-    df["a2s_ok"] = np.where(df["method"] == "proposed",
-                            (df["a2s_margin_continuum"] >= -tol) & (df["a2s_margin_discrete"] >= -tol),
-                            np.nan)
+    a2s = (df["a2s_margin_continuum"] >= -tol) & (df["a2s_margin_discrete"] >= -tol)
+    df["a2s_ok"] = _optional(a2s, df["method"] == "proposed")
     cmp_ok = df["comparison_min_solution"] > 0
     dense = df["comparison_inverse_min_rel"].notna()
     cmp_ok &= ~dense | (df["comparison_inverse_min_rel"] >= -tol)
     df["comparison_ok"] = cmp_ok
-    df["theorem11_ok"] = np.where(dense, df["theorem11_excess_rel"] <= tol, np.nan)
+    df["theorem11_ok"] = _optional(df["theorem11_excess_rel"] <= tol, dense)
     df["norm2_inverse_max_over_delta"] = df.groupby(["kernel", "method"])["norm2_inverse"].transform("max")
     df["n_nodes"] = df["n_nodes"].astype(int)
     return df
