@@ -36,3 +36,62 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [320, 640, 1280, 2560]
     c_dt: 0.125
+ch3:
+  symbol_bounds:         # Theorem 7 / Lemma 10: |lam| bounds vs delta, half disk vs full disk vs G*
+    kernels: [constant, linear, frac1, frac1.5]
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025]
+    K: 40                # lattice 0 < |xi|_inf <= K
+    n_count: 12          # unit vectors n at angles 2 pi j / n_count
+    n_alpha: 61          # angles in [0, pi] for the profile in k = delta |xi|
+    star_k: [1.0, 0.0]   # vector k of G^{*,k} (3.8)
+    k_profile_min: 0.01
+    k_profile_max: 1000.0
+    k_profile_count: 200
+    map_K: 24
+    map_delta: 0.2
+  stokes_steady:         # Proposition 1
+    kernel: constant
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025]
+    n_angle_over_pi: [0.0, 0.2]
+    N: 16
+  stokes_unsteady:       # Propositions 2-3
+    kernel: constant
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025]
+    n_angle_over_pi: [0.0, 0.2]
+    N: 16
+    T: 1.0
+  helmholtz:             # Theorem 8
+    kernel: constant
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025]
+    n_angle_over_pi: [0.0, 0.2]
+    N: 64
+    seed: 1
+  navier_steady:         # Proposition 4
+    kernel: constant
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025]
+    n_angle_over_pi: [0.0, 0.2]
+    N: 16
+    mu: 1.0
+    lame_lambda: [-0.5, 1.0, 100.0]
+  navier_dynamic:        # Propositions 5-6
+    kernel: constant
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025]
+    n_angle_over_pi: [0.0, 0.2]
+    N: 16
+    mu: 1.0
+    lame_lambda: [-0.5, 1.0, 100.0]
+    T: 1.0
+    n_time: 64
+  lemma15_kernel:        # Lemmas 15-16
+    kernels: [constant, linear, frac1, frac1.5, sine]
+    n_a: 200
+    delta_energy: [1.0, 0.5]
+  spectral_modes:        # Fourier discretisation: exponential in N, joint path delta -> 0, N -> oo
+    kernel: constant
+    delta: 0.2
+    n_angle_over_pi: 0.2
+    N: [4, 8, 12, 16, 24, 32, 48]
+    N_ref: 256
+    path_delta0: 0.4
+    path_N0: 8
+    path_levels: 5

@@ -35,3 +35,62 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [160, 320, 640]
     c_dt: 0.125
+ch3:
+  symbol_bounds:
+    kernels: [constant, frac1]
+    delta: [0.4, 0.1, 0.025]
+    K: 16
+    n_count: 8
+    n_alpha: 31
+    star_k: [1.0, 0.0]
+    k_profile_min: 0.01
+    k_profile_max: 100.0
+    k_profile_count: 60
+    map_K: 12
+    map_delta: 0.2
+  stokes_steady:
+    kernel: constant
+    delta: [0.1, 0.05, 0.025]
+    n_angle_over_pi: [0.0, 0.2]
+    N: 16
+  stokes_unsteady:
+    kernel: constant
+    delta: [0.1, 0.05, 0.025]
+    n_angle_over_pi: [0.0, 0.2]
+    N: 16
+    T: 1.0
+  helmholtz:
+    kernel: constant
+    delta: [0.1, 0.05, 0.025]
+    n_angle_over_pi: [0.0, 0.2]
+    N: 32
+    seed: 1
+  navier_steady:
+    kernel: constant
+    delta: [0.1, 0.05, 0.025]
+    n_angle_over_pi: [0.0, 0.2]
+    N: 16
+    mu: 1.0
+    lame_lambda: [-0.5, 1.0, 100.0]
+  navier_dynamic:
+    kernel: constant
+    delta: [0.1, 0.05, 0.025]
+    n_angle_over_pi: [0.0, 0.2]
+    N: 16
+    mu: 1.0
+    lame_lambda: [-0.5, 1.0, 100.0]
+    T: 1.0
+    n_time: 48
+  lemma15_kernel:
+    kernels: [constant, frac1, frac1.5, sine]
+    n_a: 50
+    delta_energy: [1.0]
+  spectral_modes:
+    kernel: constant
+    delta: 0.2
+    n_angle_over_pi: 0.2
+    N: [4, 8, 16, 24]
+    N_ref: 64
+    path_delta0: 0.4
+    path_N0: 8
+    path_levels: 3
