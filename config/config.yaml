@@ -68,18 +68,18 @@ ch3:
     seed: 1
   navier_steady:         # Proposition 4
     kernel: constant
-    delta: [0.4, 0.2, 0.1, 0.05, 0.025]
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625]   # the fixed five, then two more for the asymptotic range
     n_angle_over_pi: [0.0, 0.2]
     N: 16
     mu: 1.0
-    lame_lambda: [-0.5, 1.0, 100.0]
+    lame_lambda: [-1.0, -0.5, 1.0, 100.0]   # -1 = -mu: contrast with order 2
   navier_dynamic:        # Propositions 5-6
     kernel: constant
-    delta: [0.4, 0.2, 0.1, 0.05, 0.025]
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625]   # the fixed five, then two more for the asymptotic range
     n_angle_over_pi: [0.0, 0.2]
     N: 16
     mu: 1.0
-    lame_lambda: [-0.5, 1.0, 100.0]
+    lame_lambda: [-1.0, -0.5, 1.0, 100.0]   # -1 = -mu: contrast with order 2
     T: 1.0
     n_time: 64
   lemma15_kernel:        # Lemmas 15-16

@@ -71,14 +71,14 @@ ch3:
     n_angle_over_pi: [0.0, 0.2]
     N: 16
     mu: 1.0
-    lame_lambda: [-0.5, 1.0, 100.0]
+    lame_lambda: [-1.0, -0.5, 1.0, 100.0]   # -1 = -mu: contrast with order 2
   navier_dynamic:
     kernel: constant
     delta: [0.1, 0.05, 0.025]
     n_angle_over_pi: [0.0, 0.2]
     N: 16
     mu: 1.0
-    lame_lambda: [-0.5, 1.0, 100.0]
+    lame_lambda: [-1.0, -0.5, 1.0, 100.0]   # -1 = -mu: contrast with order 2
     T: 1.0
     n_time: 48
   lemma15_kernel:

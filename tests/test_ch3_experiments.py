@@ -7,6 +7,7 @@ import pytest
 
 from conftest import REPO, load_config
 from nlsph.ch3.experiments import ORDER_WINDOW
+from nlsph.ch3.experiments.navier_steady import expected_order
 from nlsph.config import ConfigError, validate_chapter
 from nlsph.rates import lsq_order
 
@@ -37,17 +38,25 @@ def test_stokes_steady_order_one(results):
             assert ORDER_WINDOW[0] <= p <= ORDER_WINDOW[1], (q, th, p)
     assert float(ds.nonlocal_divergence.max()) < 1e-14          # D_delta u_delta = 0
     assert float(ds.solve_check.max()) < 1e-12                  # closed form = 3x3 solve
+    # xi || n: P_delta = P_0 and |lam|^2 = |xi|^2 + O(delta^2) -> u at order 2; p at order 1
+    # with constant delta|xi|/pi (Re lam ~ -delta |xi|^2 n / pi for the constant kernel)
+    par = ds.error_xi_parallel_n
+    assert 1.9 <= lsq_order(ds.delta, par.sel(quantity="u")) <= 2.1
+    assert np.allclose(par.sel(quantity="p") / ds.delta, 1 / np.pi, rtol=0.02)
+    assert float(par.sel(quantity="div").max()) < 1e-14
 
 
 def test_navier_steady_order_one(results):
     ds = results["navier_steady"]
     assert ds.error.dims == ("lame_lambda", "n_angle", "delta")
     assert ds.energy_error.dims == ("lame_lambda", "n_angle", "delta")
+    assert -1.0 in ds.lame_lambda.values                            # the lambda = -mu contrast
     for var in ("error", "energy_error"):
         for ll in ds.lame_lambda.values:
+            _, window = expected_order(ll, ds.attrs["mu"])            # 1, or 2 for lambda = -mu
             for th in ds.n_angle.values:
                 p = lsq_order(ds.delta, ds[var].sel(lame_lambda=ll, n_angle=th))
-                assert ORDER_WINDOW[0] <= p <= ORDER_WINDOW[1], (var, ll, th, p)
+                assert window[0] <= p <= window[1], (var, ll, th, p)
 
 
 def test_unsteady_and_dynamic_order_one(results):

@@ -1,6 +1,16 @@
 # Chapter 3: half-disk nonlocal gradients in Fourier space (nlsph.ch3).
 CH3 = chapter_config("ch3", "ch3.schema.yaml", "nlsph.ch3.experiments")  # validates before any job
-CODE3 = code_hash("ch3", "io.py")
+CH3_CORE = ("ch3/kernels.py", "ch3/symbols.py", "ch3/solvers.py", "ch3/fields.py",
+            "ch3/experiments/__init__.py", "io.py")
+
+
+def code3(name):
+    """Hash of what experiment `name` runs: the operator layer and its own module."""
+    return code_hash(*CH3_CORE, f"ch3/experiments/{name}.py")
+
+
+CODE3_TABLE = code_hash("rates.py")
+CODE3_FIG = code_hash("ch3/figures.py", "plotting.py", "nlsph.mplstyle")
 
 CH3_TABLES = {  # experiment -> (table function, title)
     "symbol_bounds": ("table", "Theorem 7: bounds of |lambda| (half disk, full disk, G*)"),
@@ -26,7 +36,7 @@ for _name in CH3:
     rule:
         name: _name
         output: f"results/ch3/{_name}.nc"
-        params: module=f"nlsph.ch3.experiments.{_name}", cfg=CH3[_name], code=CODE3
+        params: module=f"nlsph.ch3.experiments.{_name}", cfg=CH3[_name], code=code3(_name)
         log: f"results/logs/{_name}.log"
         benchmark: f"results/benchmarks/{_name}.tsv"
         script: "../scripts/run_experiment.py"
@@ -36,7 +46,7 @@ for _name in CH3:
         input: f"results/ch3/{_name}.nc"
         output: **table_outputs(_name)
         params: module=f"nlsph.ch3.experiments.{_name}", function=CH3_TABLES[_name][0],
-                title=CH3_TABLES[_name][1], code=CODE3
+                title=CH3_TABLES[_name][1], code=code3(_name) + CODE3_TABLE
         script: "../scripts/make_table.py"
 
     ALL_TARGETS.extend(table_outputs(_name).values())
@@ -48,7 +58,15 @@ for _fig, (_fn, _exps) in CH3_FIGURES.items():
             name: _fig
             input: [f"results/ch3/{e}.nc" for e in _exps]
             output: **figure_outputs(_fig)
-            params: module="nlsph.ch3.figures", function=_fn, code=CODE3
+            params: module="nlsph.ch3.figures", function=_fn, code=CODE3_FIG
             script: "../scripts/make_figure.py"
 
         ALL_TARGETS.extend(figure_outputs(_fig).values())
+
+rule benchmark_ch3:
+    input: [f"results/ch3/{n}.nc" for n in CH3]
+    output: "results/benchmarks/ch3.csv"
+    params: code=code_hash("ch3/benchmark.py")
+    script: "../scripts/benchmark_ch3.py"
+
+ALL_TARGETS.append("results/benchmarks/ch3.csv")

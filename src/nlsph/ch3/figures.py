@@ -77,7 +77,10 @@ def fig3_navier(ds, dsd):
             axs[1].loglog(ds.delta, ds.energy_error.sel(lame_lambda=ll, n_angle=th), ls=ls, marker="o")
             axs[2].loglog(dsd.delta, dsd.error.sel(lame_lambda=ll, n_angle=th), ls=ls, marker="o")
     for ax, v, d in ((axs[0], ds.error, ds), (axs[1], ds.energy_error, ds), (axs[2], dsd.error, dsd)):
-        reference_slope(ax, d.delta, v.isel(lame_lambda=0, n_angle=0), 1.0)
+        reference_slope(ax, d.delta, v.sel(lame_lambda=1.0, method="nearest").isel(n_angle=0), 1.0)
+        if (np.abs(d.lame_lambda + float(d.attrs["mu"])) < 1e-12).any():
+            reference_slope(ax, d.delta, v.sel(lame_lambda=-float(d.attrs["mu"])).isel(n_angle=0), 2.0,
+                            ls="-.")
     axs[0].set(xlabel="$\\delta$", ylabel="relative $L^2$ error", title="steady Navier (Prop. 4)")
     axs[1].set(xlabel="$\\delta$", ylabel="relative energy error", title="steady Navier, $V_\\delta$ norm")
     axs[2].set(xlabel="$\\delta$", ylabel="$L^2(0,T;L^2)$ error", title="dynamic Navier (Prop. 6)")

@@ -14,6 +14,18 @@ EXPERIMENTS = ("symbol_bounds", "stokes_steady", "stokes_unsteady", "helmholtz",
 ORDER_WINDOW = (0.8, 1.25)     # least-squares order in delta accepted as "order 1"
 
 
+def order_rows(series: dict, x, err, expected: float, window=ORDER_WINDOW, x_name: str = "delta"):
+    """Rate-table rows fitted over all levels (``fit='all'``) and, with four or more
+    levels, again over the three finest (``fit='finest3'``, the asymptotic range)."""
+    from nlsph.rates import series_rows
+
+    x, err = np.asarray(x, float), np.asarray(err, float)
+    rows = series_rows({**series, "fit": "all"}, x, err, expected, window, x_name)
+    if x.size >= 4:
+        rows += series_rows({**series, "fit": "finest3"}, x[-3:], err[-3:], expected, window, x_name)
+    return rows
+
+
 def check(name: str, cfg: dict) -> None:
     """Raise ValueError for constraints beyond the schema (named in the message)."""
     for kname in ([cfg["kernel"]] if "kernel" in cfg else []) + list(cfg.get("kernels", [])):

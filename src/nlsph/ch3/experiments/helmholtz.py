@@ -15,7 +15,7 @@ import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
-from . import ORDER_WINDOW
+from . import ORDER_WINDOW, order_rows
 
 THESIS = "Theorem 8; notes item 18"
 

@@ -15,7 +15,8 @@ import xarray as xr
 from scipy.special import roots_legendre
 
 from .. import fields, solvers, symbols
-from . import ORDER_WINDOW
+from . import order_rows
+from .navier_steady import expected_order
 
 THESIS = "Propositions 5-6; (3.23)-(3.24); notes items 16-17"
 
@@ -91,13 +92,13 @@ def rate_table(ds):
     """Fitted orders in delta (the thesis states convergence only; order 1 measured)."""
     import pandas as pd
 
-    from nlsph.rates import series_rows
-
     rows = []
+    mu = float(ds.attrs["mu"])
     for var in ("error", "velocity_error", "energy_error"):
         for ll in ds.lame_lambda.values:
+            expected, window = expected_order(ll, mu)
             for th in ds.n_angle.values:
-                rows += series_rows({"quantity": var, "lame_lambda": float(ll),
-                                     "n_angle_over_pi": round(th / np.pi, 6)}, ds.delta.values,
-                                    ds[var].sel(lame_lambda=ll, n_angle=th).values, 1.0, ORDER_WINDOW, "delta")
+                rows += order_rows({"quantity": var, "lame_lambda": float(ll),
+                                    "n_angle_over_pi": round(th / np.pi, 6)}, ds.delta.values,
+                                   ds[var].sel(lame_lambda=ll, n_angle=th).values, expected, window)
     return pd.DataFrame(rows)

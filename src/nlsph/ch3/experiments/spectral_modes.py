@@ -14,7 +14,7 @@ import numpy as np
 import xarray as xr
 
 from .. import fields, solvers, symbols
-from . import ORDER_WINDOW
+from . import ORDER_WINDOW, order_rows
 
 THESIS = "Lemma 11 / Proposition 1 with Fourier truncation; discussion section 3.4 (asymptotic compatibility)"
 

@@ -11,15 +11,21 @@ import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
-from . import ORDER_WINDOW
+from . import ORDER_WINDOW, order_rows
 
 THESIS = "Proposition 1 (3.14); Lemma 11 (3.11)-(3.12); notes items 15, 19"
 
 
-def solve_errors(kernel, deltas, angles, N):
+def parallel_force(N):
+    """f = (sin x1, cos x1): its modes +-(1, 0) are parallel to n = e1 (Lemma 10: Re lam || xi)."""
+    x1, _ = fields.grid(N)
+    return fields.clean(fields.vector_coefficients([np.sin(x1), np.cos(x1)]))
+
+
+def solve_errors(kernel, deltas, angles, N, f=None):
     """error[quantity, angle, delta] plus the nonlocal-divergence and 3x3-solve checks."""
     xi = fields.modes(N)
-    f = fields.fixed_force(N)
+    f = fields.fixed_force(N) if f is None else f
     lam0 = symbols.local_symbol(xi)
     u0, p0 = solvers.stokes_steady(lam0, f)
     nu0, np0, nf = l2sq(u0), l2sq(p0), l2sq(f)
@@ -49,12 +55,17 @@ def run(cfg: dict) -> xr.Dataset:
     deltas = np.asarray(cfg["delta"], float)
     angles = fields.n_angles(cfg)
     err, ndiv, res = solve_errors(cfg["kernel"], deltas, angles, int(cfg["N"]))
+    # contrast: every mode of f parallel to n -> Re lam || xi, P_delta = P_0, |lam|^2 = |xi|^2 + O(delta^2)
+    errp, _, _ = solve_errors(cfg["kernel"], deltas, np.array([0.0]), int(cfg["N"]),
+                              parallel_force(int(cfg["N"])))
     coords = {"quantity": ["u", "p", "div"], "n_angle": angles, "delta": deltas}
     ds = xr.Dataset(
         {"error": (("quantity", "n_angle", "delta"), err,
                    {"long_name": "relative L2 error (u, p: to local norms; div: local divergence / ||f||)"}),
          "nonlocal_divergence": (("n_angle", "delta"), ndiv,
                                  {"long_name": "||D_delta u_delta|| / ||f|| (zero up to rounding)"}),
+         "error_xi_parallel_n": (("quantity", "delta"), errp[:, 0],
+                                 {"long_name": "as error, for f = (sin x1, cos x1) and n = e1 (xi || n)"}),
          "solve_check": (("n_angle", "delta"), res,
                          {"long_name": "max rel. difference closed form vs 3x3 solve of (3.11)"})},
         coords=coords)
@@ -68,12 +79,14 @@ def rate_table(ds):
     """Fitted orders in delta per quantity and n (expected 1)."""
     import pandas as pd
 
-    from nlsph.rates import series_rows
-
     rows = []
     for q in ds.quantity.values:
         for th in ds.n_angle.values:
             e = ds.error.sel(quantity=q, n_angle=th).values
-            rows += series_rows({"quantity": str(q), "n_angle_over_pi": round(th / np.pi, 6)},
-                                ds.delta.values, e, 1.0, ORDER_WINDOW, "delta")
+            rows += order_rows({"quantity": str(q), "n_angle_over_pi": round(th / np.pi, 6),
+                                 "forcing": "fixed"}, ds.delta.values, e, 1.0, ORDER_WINDOW)
+    # contrast case xi || n: u converges at order 2 (P_delta = P_0), p at order 1, div u = 0
+    for q, expected, window in (("u", 2.0, (1.8, 2.25)), ("p", 1.0, ORDER_WINDOW)):
+        rows += order_rows({"quantity": q, "n_angle_over_pi": 0.0, "forcing": "xi_parallel_n"},
+                           ds.delta.values, ds.error_xi_parallel_n.sel(quantity=q).values, expected, window)
     return pd.DataFrame(rows)

@@ -13,7 +13,7 @@ import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
-from . import ORDER_WINDOW
+from . import ORDER_WINDOW, order_rows
 
 THESIS = "Propositions 2-3; (3.15)-(3.16); nonlocal Leray projector P_delta"
 
@@ -62,11 +62,9 @@ def rate_table(ds):
     """Fitted orders in delta (the thesis omits the rate; order 1 as in the steady case)."""
     import pandas as pd
 
-    from nlsph.rates import series_rows
-
     rows = []
     for var in ("error", "initial_projection_error"):
         for th in ds.n_angle.values:
-            rows += series_rows({"quantity": var, "n_angle_over_pi": round(th / np.pi, 6)},
-                                ds.delta.values, ds[var].sel(n_angle=th).values, 1.0, ORDER_WINDOW, "delta")
+            rows += order_rows({"quantity": var, "n_angle_over_pi": round(th / np.pi, 6)},
+                               ds.delta.values, ds[var].sel(n_angle=th).values, 1.0, ORDER_WINDOW)
     return pd.DataFrame(rows)
