@@ -104,12 +104,14 @@ def run(cfg: dict) -> xr.Dataset:
     for ik, kern in enumerate(kernels):
         get(kern)
         prof[:, ik] = profiles(kern, kp, int(cfg["n_alpha"]), kvec)
+        at_delta = np.stack(profiles(kern, deltas, int(cfg["n_alpha"]), kvec))   # profile at k = delta
         for jd, d in enumerate(deltas):
             b = lattice_bounds(kern, d, xi, thetas, kvec)
             for io, op in enumerate(OPS):
                 mins[io, ik, jd], ratio[io, ik, jd] = b[op]
                 sel = kp >= d
-                env[io, ik, jd] = (prof[io, ik, sel] / d).min() if sel.any() else np.nan
+                env[io, ik, jd] = min((prof[io, ik, sel] / d).min(initial=np.inf),
+                                      at_delta[io, jd] / d)
         qdiff[ik], aniso[ik] = verification(kern, rng)
 
     # map of |lam| over xi for the figure (constant kernel, one delta, n = e1)
