@@ -55,6 +55,9 @@ def fig3_stokes(ds, dsu):
             axs[0].loglog(ds.delta, ds.error.sel(quantity=q, n_angle=th), ls=ls, marker="o",
                           label=f"{q}, n at {th / np.pi:.2g}$\\pi$")
     reference_slope(axs[0], ds.delta, ds.error.sel(quantity="u").isel(n_angle=0), 1.0)
+    if "error_xi_parallel_n" in ds:
+        axs[0].loglog(ds.delta, ds.error_xi_parallel_n.sel(quantity="u"), color="0.3", ls="-.",
+                      marker="x", label="u, f with $\\xi \\parallel n$ (order 2)")
     for th, ls in zip(dsu.n_angle.values, ("-", "--")):
         axs[1].loglog(dsu.delta, dsu.error.sel(n_angle=th), ls=ls, marker="o",
                       label=f"n at {th / np.pi:.2g}$\\pi$")
