@@ -9,8 +9,8 @@ configfile: str(REPO / "config" / "config.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/ch2.smk"
-include: "workflow/rules/ch4_1d.smk"
 include: "workflow/rules/ch3.smk"
+include: "workflow/rules/ch4_1d.smk"
 
 
 rule all:
