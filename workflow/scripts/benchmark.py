@@ -14,16 +14,16 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
-# chapter -> the final targets that stand for its whole set
-SETS = {
-    "ch2": ["results/benchmarks/ch2.csv", "figures/fig2_5.pdf"],
-}
+# chapter -> its aggregate rule in the Snakefile (all tables, figures and summaries)
+SETS = {ch: [f"chapter_{ch}"] for ch in ("ch2", "ch3", "ch4_1d", "ch4_2d")}
 
 
 def main(chapters):
     work = REPO / "build" / "benchmark"
     rows = []
     for ch in chapters or SETS:
+        if ch not in SETS:
+            raise SystemExit(f"unknown chapter {ch!r}; known: {sorted(SETS)}")
         targets = SETS[ch]
         cmd = [str(SNAKEMAKE), "-s", str(REPO / "Snakefile"), "-j2", "--forceall", "-q",
                "--directory", str(work), *targets]
