@@ -9,6 +9,7 @@ configfile: str(REPO / "config" / "config.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/ch2.smk"
+include: "workflow/rules/ch4_2d.smk"
 
 
 rule all:

@@ -36,3 +36,12 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [320, 640, 1280, 2560]
     c_dt: 0.125
+ch4_2d:
+  dirichlet_2d_table:    # §4.2.1 bracket, eps = delta/3, last delta 0.0125 (notes item 25)
+    deltas: [0.1, 0.05, 0.025, 0.0125]
+    eps_ratio: 0.3333333333333333
+  dirichlet_2d:          # §4.2.1 solves: proposed (4.10), Morris (4.6), constant (4.5)
+    deltas: [0.2, 0.1, 0.05, 0.025]
+    h_ratio: 4           # h = delta/4 and delta/8 (error on delta/8)
+    methods: [proposed, morris, constant]
+    map_delta: 0.05

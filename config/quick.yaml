@@ -35,3 +35,12 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [160, 320, 640]
     c_dt: 0.125
+ch4_2d:
+  dirichlet_2d_table:
+    deltas: [0.1, 0.05, 0.025, 0.0125]
+    eps_ratio: 0.3333333333333333
+  dirichlet_2d:
+    deltas: [0.2, 0.1, 0.05]
+    h_ratio: 3
+    methods: [proposed, morris, constant]
+    map_delta: 0.1

@@ -1,0 +1,1 @@
+"""Chapter 4: nonlocal Dirichlet boundary conditions."""

@@ -1,0 +1,173 @@
+"""Geometry of §4.2.1: balls, lenses and extrapolation strips around the unit disk.
+
+All regions are described in the frame of a point x at radius r > 0 with the
+radial unit vector n = x/|x| (the direction n_delta(x) of notes item 24) and
+n_perp = (-n2, n1); a point is y = x + t n + s n_perp.  Quadrature rules
+(points z = y - x in grid axes, weights) are exact to rounding for the
+polynomial moments used by the moment-fitted weights: the chord direction is
+Gauss-Legendre and the transverse variable s = s_max sin(theta) removes the
+square-root end points.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import quad
+
+KERNEL_CONSTANT = 8.0 / np.pi  # w_delta = 8/(pi delta^4) on B_delta (notes item 23)
+
+
+def kernel_value(delta: float) -> float:
+    """Constant kernel w_delta = 8/(pi delta^4) with int w |z|^2 dz = 4 (notes item 23)."""
+    return KERNEL_CONSTANT / delta**4
+
+
+def lens_area(d, R, rho):
+    """Area of the intersection of disks of radii R and rho at centre distance d (|R-rho|<d<R+rho)."""
+    d = np.asarray(d, float)
+    a = R * R * np.arccos((d * d + R * R - rho * rho) / (2 * d * R))
+    b = rho * rho * np.arccos((d * d + rho * rho - R * R) / (2 * d * rho))
+    c = 0.5 * np.sqrt((-d + R + rho) * (d + R - rho) * (d - R + rho) * (d + R + rho))
+    return a + b - c
+
+
+# ----------------------------------------------------------------------------- table (§4.2.1)
+def table_integral_closed(delta: float, eps: float | None = None) -> float:
+    """The bracket of §4.2.1 in closed form.
+
+    int_{B∩Ω}(y1-1-eps) dy + int_{B\\Ω}(y1-1) dy with B = B_delta((1+eps, 0)).
+    Since int_B (y1-1-eps) dy = 0 by symmetry, the bracket equals eps |B ∩ U|,
+    eps times the area of a circular lens.
+    """
+    eps = delta / 3 if eps is None else eps
+    return float(eps * lens_area(1.0 + eps, 1.0, delta))
+
+
+def table_integral_quad(delta: float, eps: float | None = None, epsrel: float = 1e-13) -> float:
+    """The same bracket by exact integration along y1 and adaptive quadrature in y2.
+
+    Independent of the lens identity: for each y2 the chord of B is split at the
+    circle y1 = sqrt(1 - y2^2) and both pieces are integrated exactly.
+    """
+    eps = delta / 3 if eps is None else eps
+    c = 1.0 + eps
+    y2s = np.sqrt(1.0 - ((1.0 + c * c - delta * delta) / (2.0 * c)) ** 2)
+
+    def chord(y2):
+        hw = np.sqrt(max(delta * delta - y2 * y2, 0.0))
+        lo, hi = c - hw, c + hw
+        s = min(max(np.sqrt(1.0 - y2 * y2), lo), hi)
+        return 0.5 * ((s - 1) ** 2 - (lo - 1) ** 2) + 0.5 * ((hi - 1 - eps) ** 2 - (s - 1 - eps) ** 2)
+
+    val, _ = quad(chord, -delta, delta, points=[-y2s, y2s], epsabs=0.0, epsrel=epsrel, limit=400)
+    return float(val)
+
+
+# ----------------------------------------------------------------------------- quadrature rules
+def _gl(n):
+    x, w = np.polynomial.legendre.leggauss(n)
+    return x, w
+
+
+def _chord_rule(s_max, t_lo, t_hi, n_theta=40, n_t=8):
+    """Points (t, s) and weights of {|s|<s_max, t_lo(s)<t<t_hi(s)}, vectorized over nodes.
+
+    s_max: (m,); t_lo, t_hi: callables (s) -> (m, k).  Returns t, s, wts of shape (m, k*n_t).
+    """
+    th, wth = _gl(n_theta)
+    th = th * (np.pi / 2)
+    wth = wth * (np.pi / 2)
+    s = s_max[:, None] * np.sin(th)[None, :]                  # (m, k)
+    ds = s_max[:, None] * np.cos(th)[None, :] * wth[None, :]
+    a, b = t_lo(s), t_hi(s)
+    L = np.clip(b - a, 0.0, None)
+    xt, wt = _gl(n_t)
+    t = a[..., None] + 0.5 * L[..., None] * (xt + 1.0)        # (m, k, n_t)
+    w = (ds * 0.5 * L)[..., None] * wt
+    m = s_max.shape[0]
+    return t.reshape(m, -1), np.broadcast_to(s[..., None], t.shape).reshape(m, -1), w.reshape(m, -1)
+
+
+def _to_grid(x, t, s):
+    """z = t n + s n_perp in grid axes for nodes x (m, 2)."""
+    r = np.hypot(x[:, 0], x[:, 1])
+    n1, n2 = x[:, 0] / r, x[:, 1] / r
+    z1 = t * n1[:, None] - s * n2[:, None]
+    z2 = t * n2[:, None] + s * n1[:, None]
+    return z1, z2
+
+
+def lens_rule(x, delta, n_theta=40, n_t=8):
+    """Quadrature of the lens B_delta(x) ∩ U for nodes with 1 < |x| < 1 + delta.
+
+    Returns z1, z2, w (m, q) with z = y - x in grid axes.
+    """
+    x = np.atleast_2d(np.asarray(x, float))
+    r = np.hypot(x[:, 0], x[:, 1])
+    t_star = (1.0 - delta**2 - r**2) / (2.0 * r)
+    s_max = np.sqrt(np.clip(delta**2 - t_star**2, 0.0, None))
+    t, s, w = _chord_rule(s_max, lambda s: -np.sqrt(delta**2 - s**2),
+                          lambda s: np.sqrt(1.0 - s**2) - r[:, None], n_theta, n_t)
+    z1, z2 = _to_grid(x, t, s)
+    return z1, z2, w
+
+
+def strip_rule(x, delta, n_theta=40, n_t=8):
+    """Quadrature of the extrapolation region I_delta(x) ∩ Ω (notes item 24).
+
+    I_delta(x) = {|s| < delta, t0(s) < t < sqrt(delta^2 - s^2)}, t0(s) = sqrt(1-s^2) - |x|:
+    the strip of half-width delta about the line through x along n, between the
+    circle and the far half of the circle ∂B_delta(x).  Also returns t - t0(s),
+    the distance |q_n(y) - y| along n to the circle.
+    """
+    x = np.atleast_2d(np.asarray(x, float))
+    r = np.hypot(x[:, 0], x[:, 1])
+    t0 = lambda s: np.sqrt(1.0 - s**2) - r[:, None]  # noqa: E731
+    t, s, w = _chord_rule(np.full(len(r), delta), t0, lambda s: np.sqrt(delta**2 - s**2), n_theta, n_t)
+    dist = t - (np.sqrt(1.0 - s**2) - r[:, None])
+    z1, z2 = _to_grid(x, t, s)
+    return z1, z2, w, dist
+
+
+def ball_rule(delta, n_r=10, n_theta=48):
+    """Polar rule for B_delta(0): exact for polynomials of degree < n_theta."""
+    xr, wr = _gl(n_r)
+    rho = 0.5 * delta * (xr + 1.0)
+    wrho = 0.5 * delta * wr * rho
+    th = 2 * np.pi * np.arange(n_theta) / n_theta
+    z1 = (rho[:, None] * np.cos(th)).ravel()
+    z2 = (rho[:, None] * np.sin(th)).ravel()
+    w = (wrho[:, None] * np.full(n_theta, 2 * np.pi / n_theta)).ravel()
+    return z1, z2, w
+
+
+def monomial_exponents(degree: int):
+    """Exponents (a, b) of z1^a z2^b with a + b <= degree."""
+    return [(a, d - a) for d in range(degree + 1) for a in range(d, -1, -1)]
+
+
+def moments(z1, z2, w, delta, degree):
+    """Scaled moments sum w (z1/delta)^a (z2/delta)^b, shape (m, n_monomials)."""
+    u1, u2 = z1 / delta, z2 / delta
+    return np.stack([np.sum(w * u1**a * u2**b, axis=-1) for a, b in monomial_exponents(degree)], -1)
+
+
+def region_moments(x, delta, degree):
+    """Moments of B_delta(x) ∩ Ω (ball minus lens) for nodes x (m, 2)."""
+    x = np.atleast_2d(np.asarray(x, float))
+    bz1, bz2, bw = ball_rule(delta)
+    mb = moments(bz1[None], bz2[None], bw[None], delta, degree)
+    out = np.repeat(mb, len(x), axis=0)
+    r = np.hypot(x[:, 0], x[:, 1])
+    cut = r < 1.0 + delta
+    if cut.any():
+        lz1, lz2, lw = lens_rule(x[cut], delta)
+        out[cut] -= moments(lz1, lz2, lw, delta, degree)
+    return out
+
+
+def n_delta(x, delta):
+    """Unit vector of int_{Ω∩B_delta(x)} (y - x) dy (notes item 24), by quadrature."""
+    m = region_moments(x, delta, 1)
+    v = m[:, 1:3]
+    return v / np.linalg.norm(v, axis=1, keepdims=True)

@@ -1,0 +1,117 @@
+"""Moment-fitted quadrature weights on a Cartesian grid (the discretization of §4.2.1).
+
+Base weights are the areas of the grid cells (h x h, centred at the nodes) that
+lie in the region, from q x q sub-cell midpoints.  They are then corrected,
+w_j = w0_j (1 + sum_a lambda_a p_a(z_j)), so that the rule integrates every
+monomial p_a of degree <= ``degree`` exactly (moments from ``geometry``).  Nodes
+in the closed disk U never receive weight.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from .geometry import monomial_exponents
+
+REGION_BALL = 0   # B_delta(x) (no hole): the bulk stencil
+REGION_BALL_OMEGA = 1   # B_delta(x) ∩ Ω
+REGION_STRIP = 2  # I_delta(x) ∩ Ω (notes item 24)
+
+
+@nb.njit(cache=True)
+def _inside(region, y1, y2, x1, x2, n1, n2, delta):
+    z1, z2 = y1 - x1, y2 - x2
+    if region == REGION_BALL:
+        return z1 * z1 + z2 * z2 < delta * delta
+    if y1 * y1 + y2 * y2 <= 1.0:
+        return False
+    if region == REGION_BALL_OMEGA:
+        return z1 * z1 + z2 * z2 < delta * delta
+    t = z1 * n1 + z2 * n2
+    s = -z1 * n2 + z2 * n1
+    if abs(s) >= delta:
+        return False
+    return t < np.sqrt(delta * delta - s * s)
+
+
+@nb.njit(parallel=True, cache=True)
+def base_weights(region, X, Z, h, delta, q):
+    """Area of cell(x + z) ∩ region(x) for nodes X (m, 2) and offsets Z (k, 2), by q x q midpoints."""
+    m, k = X.shape[0], Z.shape[0]
+    out = np.zeros((m, k))
+    a = h / q
+    for i in nb.prange(m):
+        x1, x2 = X[i, 0], X[i, 1]
+        r = np.sqrt(x1 * x1 + x2 * x2)
+        n1, n2 = (x1 / r, x2 / r) if r > 0 else (1.0, 0.0)
+        for j in range(k):
+            c1, c2 = x1 + Z[j, 0], x2 + Z[j, 1]
+            if region != REGION_BALL and c1 * c1 + c2 * c2 <= 1.0 + 1e-12:
+                continue
+            cnt = 0
+            for p in range(q):
+                y1 = c1 - 0.5 * h + (p + 0.5) * a
+                for l in range(q):
+                    y2 = c2 - 0.5 * h + (l + 0.5) * a
+                    if _inside(region, y1, y2, x1, x2, n1, n2, delta):
+                        cnt += 1
+            out[i, j] = cnt * a * a
+    return out
+
+
+@nb.njit(parallel=True, cache=True)
+def _fit(W0, Z, M, ea, eb, delta):
+    m, k = W0.shape
+    nm = ea.shape[0]
+    W = np.zeros_like(W0)
+    resid = np.zeros(m)
+    for i in nb.prange(m):
+        V = np.zeros((nm, k))
+        for a in range(nm):
+            for j in range(k):
+                V[a, j] = (Z[j, 0] / delta) ** ea[a] * (Z[j, 1] / delta) ** eb[a]
+        w0 = W0[i]
+        G = np.zeros((nm, nm))
+        rhs = M[i].copy()
+        for a in range(nm):
+            for j in range(k):
+                rhs[a] -= V[a, j] * w0[j]
+            for b in range(nm):
+                acc = 0.0
+                for j in range(k):
+                    acc += V[a, j] * w0[j] * V[b, j]
+                G[a, b] = acc
+        lam = np.linalg.solve(G, rhs)
+        for j in range(k):
+            c = 0.0
+            for a in range(nm):
+                c += lam[a] * V[a, j]
+            W[i, j] = w0[j] * (1.0 + c)
+        err = 0.0
+        for a in range(nm):
+            acc = 0.0
+            for j in range(k):
+                acc += V[a, j] * W[i, j]
+            err = max(err, abs(acc - M[i, a]) / max(abs(M[i, 0]), 1e-300))
+        resid[i] = err
+    return W, resid
+
+
+def fit_weights(W0, Z, M, delta, degree):
+    """Correct base weights W0 (m, k) so that scaled moments up to ``degree`` equal M (m, n).
+
+    Returns the weights and, per node, the largest relative moment residual.
+    """
+    exps = np.array(monomial_exponents(degree), dtype=np.int64)
+    return _fit(np.ascontiguousarray(W0), np.ascontiguousarray(Z, float),
+                np.ascontiguousarray(M), exps[:, 0], exps[:, 1], float(delta))
+
+
+def offsets(radius, h):
+    """Integer grid offsets (k, 2) with |z| < radius, and the offsets in length units."""
+    n = int(np.ceil(radius / h))
+    i, j = np.meshgrid(np.arange(-n, n + 1), np.arange(-n, n + 1), indexing="ij")
+    keep = (i * i + j * j) * h * h < radius * radius
+    I = np.stack([i[keep], j[keep]], axis=1)
+    return I, I * h

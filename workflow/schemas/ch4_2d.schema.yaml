@@ -1,0 +1,56 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: Chapter 4, §4.2.1 (2D, circular hole); one block per experiment rule.
+type: object
+propertyNames:
+  enum: [dirichlet_2d_table, dirichlet_2d]
+properties:
+  dirichlet_2d_table:
+    type: object
+    additionalProperties: false
+    required: [deltas]
+    properties:
+      deltas:
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        description: horizons delta of the §4.2.1 table
+      eps_ratio:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.3333333333333333
+        description: "eps = eps_ratio * delta, x* = (1 + eps, 0) (notes item 25: eps = delta/3)"
+  dirichlet_2d:
+    type: object
+    additionalProperties: false
+    required: [deltas, h_ratio]
+    properties:
+      deltas:
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        description: horizons delta, decreasing
+      h_ratio:
+        type: integer
+        minimum: 2
+        description: "coarser grid h = delta / h_ratio; the finer grid halves h (4 h_ratio / delta must be an integer)"
+      methods:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [proposed, morris, constant]}
+        default: [proposed, morris, constant]
+      refine:
+        type: boolean
+        default: true
+        description: solve also on h/2 and store discretization_error
+      map_delta:
+        type: [number, "null"]
+        description: delta whose error field (coarser grid) is stored for the error maps
+      map_window:
+        type: number
+        exclusiveMinimum: 1
+        maximum: 2
+        default: 1.5
+        description: half-width of the stored error map
