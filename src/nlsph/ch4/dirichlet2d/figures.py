@@ -27,7 +27,6 @@ def fig4_2d_table(ds):
     reference_slope(b, d, rel, 2)
     b.set_xlabel(r"$\delta$")
     b.legend()
-    fig.tight_layout()
     return fig
 
 
@@ -46,7 +45,6 @@ def fig4_2d_error(ds):
     ax.set_xlabel(r"$\delta$")
     ax.set_ylabel(r"$\|u_\delta - u\|_\infty$ (dotted: $|u_h - u_{h/2}|$)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
     return fig
 
 
@@ -66,5 +64,4 @@ def fig4_2d_maps(ds):
         ax.set_aspect("equal")
         ax.set_title(f"{LABELS.get(str(m), m)}, δ={ds.attrs['map_delta']:g}", fontsize=9)
         fig.colorbar(im, ax=ax, shrink=0.8)
-    fig.tight_layout()
     return fig

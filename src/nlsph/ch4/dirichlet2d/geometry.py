@@ -69,7 +69,7 @@ def _gl(n):
     return x, w
 
 
-def _chord_rule(s_max, t_lo, t_hi, n_theta=40, n_t=8):
+def _chord_rule(s_max, t_lo, t_hi, n_theta=64, n_t=8):
     """Points (t, s) and weights of {|s|<s_max, t_lo(s)<t<t_hi(s)}, vectorized over nodes.
 
     s_max: (m,); t_lo, t_hi: callables (s) -> (m, k).  Returns t, s, wts of shape (m, k*n_t).
@@ -97,7 +97,7 @@ def _to_grid(x, t, s):
     return z1, z2
 
 
-def lens_rule(x, delta, n_theta=40, n_t=8):
+def lens_rule(x, delta, n_theta=64, n_t=8):
     """Quadrature of the lens B_delta(x) ∩ U for nodes with 1 < |x| < 1 + delta.
 
     Returns z1, z2, w (m, q) with z = y - x in grid axes.
@@ -112,7 +112,7 @@ def lens_rule(x, delta, n_theta=40, n_t=8):
     return z1, z2, w
 
 
-def strip_rule(x, delta, n_theta=40, n_t=8):
+def strip_rule(x, delta, n_theta=64, n_t=8):
     """Quadrature of the extrapolation region I_delta(x) ∩ Ω (notes item 24).
 
     I_delta(x) = {|s| < delta, t0(s) < t < sqrt(delta^2 - s^2)}, t0(s) = sqrt(1-s^2) - |x|:

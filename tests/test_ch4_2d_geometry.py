@@ -1,0 +1,131 @@
+"""§4.2.1 geometry: the table bracket, lens/strip/ball rules, n_delta, grid weights near the circle."""
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from nlsph.ch4.dirichlet2d import geometry as geo
+from nlsph.ch4.dirichlet2d.experiments import PAPER_TABLE, run_table
+from nlsph.ch4.dirichlet2d.weights import REGION_BALL_OMEGA, REGION_STRIP, base_weights, fit_weights, offsets
+
+DELTAS = [0.1, 0.05, 0.025, 0.0125]
+
+
+@pytest.mark.parametrize("delta", DELTAS)
+def test_table_two_methods_agree(delta):
+    v, vq = geo.table_integral_closed(delta), geo.table_integral_quad(delta)
+    assert abs(v - vq) <= 1e-10 * abs(v)
+
+
+def test_table_scaling_and_printed_values():
+    ds = run_table({"deltas": DELTAS})
+    s = ds.scaled_value.values                      # value / delta^3 -> a constant
+    assert np.all(np.abs(np.diff(s)) / s[1:] < 0.02)
+    rel = ds.relative_difference.values             # (printed - ours)/ours
+    rounding = 0.5e-4 / np.array([PAPER_TABLE[d] for d in DELTAS]) * np.array([1e-4, 1e-5, 1e-6, 1e-7])
+    assert rel[0] > 10 * rounding[0]                # the printed 2.9749e-4 is not a rounding of ours
+    assert np.all(np.abs(rel) < 4e-3)               # but within 0.4 percent, shrinking like delta^2
+    assert np.all(np.diff(np.log(np.abs(rel))) / np.diff(np.log(DELTAS)) > 1.8)
+
+
+def _polar_moment(x, delta, a, b):
+    """int_{B_delta(x) ∩ Ω} z1^a z2^b dz by rays from x (independent of the lens rule)."""
+    def ray(phi):
+        e = np.array([np.cos(phi), np.sin(phi)])
+        p, c = x @ e, x @ x - 1.0
+        disc = p * p - c
+        ivs = [(0.0, delta)]
+        if disc > 0:
+            lo, hi = -p - np.sqrt(disc), -p + np.sqrt(disc)   # |x + rho e| <= 1 on (lo, hi)
+            ivs = [(0.0, min(max(lo, 0.0), delta)), (min(max(hi, 0.0), delta), delta)]
+        k = a + b + 2
+        rad = sum((t1**k - t0**k) / k for t0, t1 in ivs)
+        return rad * e[0] ** a * e[1] ** b
+    pts = np.linspace(0, 2 * np.pi, 65)
+    return sum(quad(ray, pts[i], pts[i + 1], epsabs=0, epsrel=1e-12)[0] for i in range(64))
+
+
+@pytest.mark.parametrize("rho", [1.0005, 1.03, 1.09])
+def test_region_moments_against_polar_rays(rho):
+    delta = 0.1
+    x = rho * np.array([np.cos(0.7), np.sin(0.7)])
+    m = geo.region_moments(x[None], delta, 2)[0]
+    for k, (a, b) in enumerate(geo.monomial_exponents(2)):
+        ref = _polar_moment(x, delta, a, b) / delta ** (a + b)
+        assert abs(m[k] - ref) < 1e-10 * abs(m[0])
+
+
+def test_lens_rule_area_and_strip_normalisation():
+    delta = 0.1
+    r = np.array([1.001, 1.05, 1.099])
+    x = np.stack([r, np.zeros(3)], 1)
+    _, _, w = geo.lens_rule(x, delta)
+    # the closed form loses digits to cancellation for thin lenses (r -> 1 + delta)
+    assert np.allclose(w.sum(1), geo.lens_area(r, 1.0, delta), rtol=1e-9, atol=0)
+    # int_I |q_n(y) - y| dy equals the printed far-arc form int_I (t1(s) - t) dy (notes item 24)
+    z1, z2, w, dist = geo.strip_rule(x, delta)
+    far = np.sqrt(delta**2 - z2**2) - z1
+    assert np.allclose((w * dist).sum(1), (w * far).sum(1), rtol=1e-12)
+
+
+def test_n_delta_is_radial():
+    rng = np.random.default_rng(1)
+    th = rng.uniform(0, 2 * np.pi, 20)
+    r = 1 + rng.uniform(0, 0.1, 20)
+    x = np.stack([r * np.cos(th), r * np.sin(th)], 1)
+    n = geo.n_delta(x, 0.1)
+    assert np.abs(n - x / r[:, None]).max() < 1e-12
+
+
+def _near_weights(region, x, delta, h, degree=3):
+    I, Z = offsets((1.6 if region == REGION_STRIP else 1.0) * delta + h, h)
+    W0 = base_weights(region, x, Z, h, delta, 6)
+    if region == REGION_STRIP:
+        z1, z2, w, _ = geo.strip_rule(x, delta)
+        M = geo.moments(z1, z2, w, delta, degree)
+    else:
+        M = geo.region_moments(x, delta, degree)
+    W, res = fit_weights(W0, Z, M, delta, degree)
+    return Z, W, res
+
+
+def test_grid_weights_near_circle_integrate_quadratics_and_smooth_functions():
+    delta, h = 0.1, 0.1 / 8
+    # grid nodes within delta of the circle
+    g = -2 + h * np.arange(int(4 / h))
+    X1, X2 = np.meshgrid(g, g, indexing="ij")
+    r = np.hypot(X1, X2)
+    sel = (r > 1 + 1e-12) & (r < 1 + delta) & (X2 > 0) & (X1 > 0)
+    x = np.stack([X1[sel], X2[sel]], 1)[::7]
+    Z, W, res = _near_weights(REGION_BALL_OMEGA, x, delta, h)
+    assert res.max() < 1e-12
+    # constants and quadratics against independent polar rays
+    for (a, b) in [(0, 0), (2, 0), (1, 1), (0, 2)]:
+        for i in range(0, len(x), max(1, len(x) // 3)):
+            ref = _polar_moment(x[i], delta, a, b)
+            got = np.sum(W[i] * Z[:, 0] ** a * Z[:, 1] ** b)
+            assert abs(got - ref) <= 1e-12 * delta ** (a + b + 2)
+    # a smooth non-polynomial integrand: relative error far below delta^2 = 1e-2
+    for i in range(0, len(x), max(1, len(x) // 3)):
+        fz = lambda z1, z2: np.exp(z1 + x[i, 0]) * np.cos(2 * (z2 + x[i, 1]))  # noqa: E731
+        zq1, zq2, wq = geo.ball_rule(delta, n_r=30, n_theta=120)
+        lz1, lz2, lw = geo.lens_rule(x[i:i + 1], delta, n_theta=80, n_t=20)
+        ref = np.sum(wq * fz(zq1, zq2)) - np.sum(lw * fz(lz1, lz2))
+        got = np.sum(W[i] * fz(Z[:, 0], Z[:, 1]))
+        assert abs(got - ref) < 1e-6 * abs(ref)  # plain cell areas give ~1e-2
+
+
+def test_extrapolation_exact_for_data_linear_along_n():
+    """G u = c for u = c * (distance along n to the circle): exact in the continuum, close on the grid."""
+    delta, h, c = 0.1, 0.1 / 8, 2.5
+    x = np.array([[1.02 * np.cos(0.4), 1.02 * np.sin(0.4)], [1.07, 0.0]])
+    z1, z2, w, dist = geo.strip_rule(x, delta)
+    G = (w * c * dist).sum(1) / (w * dist).sum(1)
+    assert np.allclose(G, c, rtol=1e-14)
+    Z, V, res = _near_weights(REGION_STRIP, x, delta, h)
+    for i in range(len(x)):
+        y = x[i] + Z
+        n = x[i] / np.linalg.norm(x[i])
+        t, s = Z @ n, Z @ np.array([-n[1], n[0]])
+        u = np.where(np.hypot(*y.T) > 1, c * (t - (np.sqrt(np.clip(1 - s * s, 0, None)) - np.linalg.norm(x[i]))), 0)
+        Gh = np.sum(V[i] * u) / (w[i] * dist[i]).sum()
+        assert abs(Gh - c) < 1e-3 * c

@@ -1,0 +1,98 @@
+"""§4.2.1 solves: manufactured solution, discrete operator, fitted orders on the quick config."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from nlsph.ch4.dirichlet2d import manufactured as mf
+from nlsph.ch4.dirichlet2d.experiments import check, rate_table, run
+from nlsph.ch4.dirichlet2d.solver import Discretization
+from nlsph.config import ConfigError, validate_chapter
+
+REPO = Path(__file__).resolve().parents[1]
+SCHEMA = REPO / "workflow" / "schemas" / "ch4_2d.schema.yaml"
+MOD = "nlsph.ch4.dirichlet2d.experiments"
+
+
+def test_manufactured_solution():
+    rng = np.random.default_rng(0)
+    r = rng.uniform(1.0, 1.9, 200)
+    th = rng.uniform(0, 2 * np.pi, 200)
+    x1, x2 = r * np.cos(th), r * np.sin(th)
+    h = 1e-3
+    lap = sum((-mf.exact(x1 + 2 * a, x2 + 2 * b) + 16 * mf.exact(x1 + a, x2 + b) - 30 * mf.exact(x1, x2)
+               + 16 * mf.exact(x1 - a, x2 - b) - mf.exact(x1 - 2 * a, x2 - 2 * b)) / (12 * h * h)
+              for a, b in ((h, 0), (0, h)))
+    assert np.abs(-lap - mf.source(x1, x2)).max() < 1e-6 * np.abs(mf.source(x1, x2)).max()
+    c, s = np.cos(th), np.sin(th)
+    assert np.abs(mf.exact(c, s)).max() < 1e-15                       # u = 0 on the circle
+    dr = (mf.exact((1 + h) * c, (1 + h) * s) - mf.exact((1 - h) * c, (1 - h) * s)) / (2 * h)
+    assert dr.min() > 1.0 and dr.max() / dr.min() > 2                 # nonzero, not radial
+    t = np.linspace(-2, 2, 101)
+    assert np.abs(mf.exact(np.full_like(t, 2.0), t)).max() == 0.0    # vanishes on the square edges
+    assert np.abs(mf.exact(t, np.full_like(t, -2.0))).max() == 0.0
+
+
+@pytest.mark.parametrize("method", ["proposed", "morris", "constant"])
+def test_discrete_operator_reproduces_constants_in_bulk_and_is_consistent(method):
+    D = Discretization(method, 0.2, 80)
+    one = np.ones(D.idx.size)
+    Au = D.matvec(one)
+    bulk = D.r > 1.0 + 0.2 + 2 * D.h
+    assert np.abs(Au[bulk]).max() < 1e-10 * D.d_bulk               # L_delta 1 = 0 away from the hole
+    q = D.x[:, 0] ** 2 + 0.5 * D.x[:, 1] ** 2                       # -Delta q = -3 for quadratics
+    far = bulk & (np.abs(D.x).max(1) < 2 - 0.3)
+    assert np.abs(D.matvec(q)[far] + 3.0).max() < 1e-9 * D.d_bulk
+
+
+def test_morris_ghost_exact_for_linear_data_vanishing_at_p():
+    """Row i of Morris applied to u = (y·n_i - 1) (linear along n_i, zero at p(x_i)) vanishes."""
+    D = Discretization("morris", 0.1, 160)
+    rows = np.flatnonzero(D.r[D.near] < 1.1)[::37]
+    for k in rows:
+        i = D.near[k]
+        n = D.x[i] / D.r[i]
+        u = D.x @ n - 1.0
+        val = D.S[k] @ u
+        assert abs(val) < 1e-9 * D.d_bulk * 0.1
+
+
+def _quick_block():
+    return yaml.safe_load((REPO / "config" / "quick.yaml").read_text())["ch4_2d"]["dirichlet_2d"]
+
+
+@pytest.fixture(scope="module")
+def quick():
+    cfg = dict(_quick_block(), refine=False, map_delta=None)
+    return run(cfg)
+
+
+@pytest.mark.parametrize("method,window", [("proposed", (1.7, 2.3)),   # Proposition 12
+                                           ("morris", (1.7, 2.3)),     # measured; thesis says 1
+                                           ("constant", (0.8, 1.3))])  # Proposition 10
+def test_fitted_orders_quick(quick, method, window):
+    df = rate_table(quick)
+    fit = df[df.method == method].lsq_order.iloc[0]
+    assert window[0] <= fit <= window[1], f"{method}: fitted order {fit:.3f}"
+
+
+def test_max_error_location_quick(quick):
+    s = quick.sel({"method": "proposed"})
+    h = quick.delta.values / quick.attrs["h_ratio"]
+    assert np.all(s.r_max.values - 1.0 < 2 * h)                     # at the nodes next to the circle
+    m = quick.sel({"method": "morris"})
+    assert np.all(m.r_max.values - 1.0 > 0.1 * quick.delta.values)  # inside the layer, off the circle
+
+
+def test_config_errors_name_key_and_rule():
+    bad = {"ch4_2d": {"dirichlet_2d": {"deltas": [0.2, 1.5], "h_ratio": 4}}}
+    with pytest.raises(ConfigError, match=r"ch4_2d\.dirichlet_2d\.deltas.*rule dirichlet_2d"):
+        validate_chapter(bad, "ch4_2d", SCHEMA, MOD)
+    bad = {"ch4_2d": {"dirichlet_2d": {"deltas": [0.2, 0.03], "h_ratio": 4}}}
+    with pytest.raises(ConfigError, match=r"delta=0.03.*not an integer.*rule dirichlet_2d"):
+        validate_chapter(bad, "ch4_2d", SCHEMA, MOD)
+    with pytest.raises(ValueError, match="map_delta"):
+        check("dirichlet_2d", {"deltas": [0.2, 0.1], "h_ratio": 4, "map_delta": 0.05})
+    for f in ("config.yaml", "quick.yaml"):
+        validate_chapter(yaml.safe_load((REPO / "config" / f).read_text()), "ch4_2d", SCHEMA, MOD)
