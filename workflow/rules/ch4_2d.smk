@@ -1,6 +1,10 @@
 # Chapter 4, §4.2.1: the truncation-error table and the 2D solves around the hole.
 CH4_2D = chapter_config("ch4_2d", "ch4_2d.schema.yaml", "nlsph.ch4.dirichlet2d.experiments")
-CODE_CH4_2D = code_hash("ch4/dirichlet2d", "io.py")
+# numerics and figures hashed apart, so that restyling a figure does not rerun the solves
+CODE_CH4_2D = code_hash(*(f"ch4/dirichlet2d/{m}.py" for m in
+                          ("__init__", "geometry", "weights", "solver", "manufactured", "experiments",
+                           "table")), "io.py")
+CODE_CH4_2D_FIG = code_hash("ch4/dirichlet2d/figures.py", "plotting.py", "nlsph.mplstyle")
 
 rule dirichlet_2d_table:
     output: "results/ch4/dirichlet_2d_table.nc"
@@ -39,19 +43,19 @@ rule benchmark_ch4_2d:
 rule fig4_2d_table:
     input: rules.dirichlet_2d_table.output
     output: **figure_outputs("fig4_2d_table")
-    params: module="nlsph.ch4.dirichlet2d.figures", function="fig4_2d_table", code=CODE_CH4_2D
+    params: module="nlsph.ch4.dirichlet2d.figures", function="fig4_2d_table", code=CODE_CH4_2D_FIG
     script: "../scripts/make_figure.py"
 
 rule fig4_2d_error:
     input: rules.dirichlet_2d.output
     output: **figure_outputs("fig4_2d_error")
-    params: module="nlsph.ch4.dirichlet2d.figures", function="fig4_2d_error", code=CODE_CH4_2D
+    params: module="nlsph.ch4.dirichlet2d.figures", function="fig4_2d_error", code=CODE_CH4_2D_FIG
     script: "../scripts/make_figure.py"
 
 rule fig4_2d_maps:
     input: rules.dirichlet_2d.output
     output: **figure_outputs("fig4_2d_maps")
-    params: module="nlsph.ch4.dirichlet2d.figures", function="fig4_2d_maps", code=CODE_CH4_2D
+    params: module="nlsph.ch4.dirichlet2d.figures", function="fig4_2d_maps", code=CODE_CH4_2D_FIG
     script: "../scripts/make_figure.py"
 
 if CH4_2D:

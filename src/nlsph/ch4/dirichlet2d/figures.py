@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
+from matplotlib.ticker import NullFormatter
 import numpy as np
 
 from nlsph.plotting import reference_slope
@@ -27,6 +28,8 @@ def fig4_2d_table(ds):
     reference_slope(b, d, rel, 2)
     b.set_xlabel(r"$\delta$")
     b.legend()
+    for ax in (a, b):
+        ax.xaxis.set_minor_formatter(NullFormatter())
     return fig
 
 
@@ -45,6 +48,8 @@ def fig4_2d_error(ds):
     ax.set_xlabel(r"$\delta$")
     ax.set_ylabel(r"$\|u_\delta - u\|_\infty$ (dotted: $|u_h - u_{h/2}|$)")
     ax.legend(fontsize=8)
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xticks(d, [f"{v:g}" for v in d])
     return fig
 
 
