@@ -1,11 +1,11 @@
 # Small sizes for the tests and CI: same experiments, fewer and coarser levels.
 ch2:
-  model1_fixed:
-    model: "I"
+  model1_fixed:          # the finest three paper levels: below N = 320 Model I at
+    model: "I"           # delta = 0.2 is pre-asymptotic (observed orders 0.63-0.74)
     kernel: singular
     schemes: [1, 2]
     delta: 0.2
-    N: [80, 160, 320]
+    N: [320, 640, 1280]
     c_dt: 0.25
   model1_ac:
     model: "I"
@@ -35,6 +35,27 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [160, 320, 640]
     c_dt: 0.125
+ch4_1d:
+  dirichlet_1d:
+    deltas: [0.1, 0.05, 0.025, 0.0125]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant, linear]
+    m: [8, 16, 32]
+    beta_max: 1.5
+    profile_xi_max: 4.0
+  dirichlet_1d_hypotheses:
+    deltas: [0.1, 0.05, 0.025]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant, linear]
+    m: 8
+    dense_max: 400
+    power_iterations: 20
+  dirichlet_1d_truncation:
+    deltas: [0.1, 0.05, 0.025, 0.0125]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant, linear]
+    n_xi: 60
+    n_bulk: 201
 ch4_2d:
   dirichlet_2d_table:
     deltas: [0.1, 0.05, 0.025, 0.0125]
