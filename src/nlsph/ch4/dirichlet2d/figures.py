@@ -6,7 +6,7 @@ import matplotlib.pyplot as plt
 from matplotlib.ticker import NullFormatter
 import numpy as np
 
-from nlsph.plotting import reference_slope
+from nlsph.plotting import caption, reference_slope
 
 LABELS = {"proposed": "proposed (4.10)", "morris": "Morris (4.6)", "constant": "constant (4.5)"}
 MARKERS = {"proposed": "o", "morris": "s", "constant": "^"}
@@ -30,6 +30,8 @@ def fig4_2d_table(ds):
     b.legend()
     for ax in (a, b):
         ax.xaxis.set_minor_formatter(NullFormatter())
+    caption(fig, "§4.2.1 bracket at x* = (1 + δ/3, 0): ours = ε|B_δ(x*) ∩ U| scales as δ³; "
+                 "the printed values exceed it by ≈ 0.35 δ² (relative)")
     return fig
 
 
@@ -50,6 +52,8 @@ def fig4_2d_error(ds):
     ax.legend(fontsize=8)
     ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xticks(d, [f"{v:g}" for v in d])
+    caption(fig, "§4.2.1 solves, h = δ/(2 h_ratio): proposed (4.10) and Morris order 2, "
+                 "constant order 1 (thesis: 2, 1, 1)")
     return fig
 
 
@@ -69,4 +73,6 @@ def fig4_2d_maps(ds):
         ax.set_aspect("equal")
         ax.set_title(f"{LABELS.get(str(m), m)}, δ={ds.attrs['map_delta']:g}", fontsize=9)
         fig.colorbar(im, ax=ax, shrink=0.8)
+    caption(fig, "u_δ,h − u near the hole (h = δ/h_ratio); + marks the maximum of |u_δ − u| "
+                 "on the reported grid")
     return fig
