@@ -129,3 +129,12 @@ def test_extrapolation_exact_for_data_linear_along_n():
         u = np.where(np.hypot(*y.T) > 1, c * (t - (np.sqrt(np.clip(1 - s * s, 0, None)) - np.linalg.norm(x[i]))), 0)
         Gh = np.sum(V[i] * u) / (w[i] * dist[i]).sum()
         assert abs(Gh - c) < 1e-3 * c
+
+
+def test_morris_truncation_at_xstar_is_bounded():
+    """§4.2.1 claims O(1/delta) at x* = (1 + delta/3, 0); the full truncation error stays O(1)."""
+    from nlsph.ch4.dirichlet2d.experiments import morris_truncation_at_xstar
+
+    T = np.array([morris_truncation_at_xstar(d, d / 3) for d in DELTAS])
+    assert np.all(np.abs(T[:, 1][1:] / T[:, 1][:-1] - 2) < 0.25)     # the thesis' term doubles
+    assert np.all(np.abs(T[:, 0][1:] / T[:, 0][:-1] - 1) < 0.05)     # the real one does not

@@ -43,6 +43,26 @@ def check(name: str, cfg: dict) -> None:
 
 
 # ----------------------------------------------------------------------------- table
+def morris_truncation_at_xstar(delta: float, eps: float) -> tuple[float, float]:
+    """Continuum truncation error of Morris (4.6)-(4.7) at x* = (1 + eps, 0) for the manufactured u.
+
+    T = w int_{B∩Ω} (u(x*) - u(y)) dy + w u(x*) int_{B\Ω} (1 + (1 - y1)/eps) dy - f(x*),
+    by the ball and lens rules (no grid).  Also returns the leading term the thesis
+    writes, w d1u(x*) times the bracket, which grows like 1/delta.
+    """
+    x = np.array([[1.0 + eps, 0.0]])
+    w = geo.kernel_value(delta)
+    bz1, bz2, bw = geo.ball_rule(delta, n_r=24, n_theta=128)
+    lz1, lz2, lw = geo.lens_rule(x, delta, n_theta=96, n_t=16)
+    ux = mf.exact(x[0, 0], x[0, 1])
+    inner = (np.sum(bw * (ux - mf.exact(x[0, 0] + bz1, x[0, 1] + bz2)))
+             - np.sum(lw * (ux - mf.exact(x[0, 0] + lz1, x[0, 1] + lz2))))
+    ghost = np.sum(lw * (1.0 + (1.0 - (x[0, 0] + lz1)) / eps))
+    T = w * inner + w * ux * ghost - mf.source(x[0, 0], x[0, 1])
+    d1u = mf.d1(x[0, 0], x[0, 1])
+    return float(T), float(w * d1u * geo.table_integral_closed(delta, eps))
+
+
 def run_table(cfg: dict) -> xr.Dataset:
     """The bracket of §4.2.1: value(delta), value_quad(delta), paper_value(delta)."""
     deltas = np.asarray(cfg["deltas"], float)
@@ -50,6 +70,7 @@ def run_table(cfg: dict) -> xr.Dataset:
     v = np.array([geo.table_integral_closed(d, ratio * d) for d in deltas])
     vq = np.array([geo.table_integral_quad(d, ratio * d) for d in deltas])
     paper = np.array([PAPER_TABLE.get(round(d, 10), np.nan) for d in deltas])
+    tm = np.array([morris_truncation_at_xstar(d, ratio * d) for d in deltas])
     ds = xr.Dataset(
         {"value": ("delta", v, {"long_name": "eps |B_delta(x*) ∩ U| (lens identity, closed form)"}),
          "value_quad": ("delta", vq, {"long_name": "chord-wise exact integration, adaptive quad in y2"}),
@@ -57,7 +78,11 @@ def run_table(cfg: dict) -> xr.Dataset:
                                {"long_name": "|value_quad - value| / |value|"}),
          "paper_value": ("delta", paper, {"long_name": "printed in §4.2.1"}),
          "relative_difference": ("delta", (paper - v) / v, {"long_name": "(paper_value - value) / value"}),
-         "scaled_value": ("delta", v / deltas**3, {"long_name": "value / delta^3"})},
+         "scaled_value": ("delta", v / deltas**3, {"long_name": "value / delta^3"}),
+         "morris_truncation": ("delta", tm[:, 0], {"long_name": "continuum Morris truncation error at x*, "
+                                                   "manufactured u of dirichlet_2d"}),
+         "thesis_leading_term": ("delta", tm[:, 1], {"long_name": "w d1u(x*) * value: the O(1/delta) "
+                                                     "leading term of §4.2.1"})},
         coords={"delta": deltas})
     ds.attrs["eps_ratio"] = ratio
     ds.attrs["thesis_reproduces"] = "§4.2.1 truncation-error bracket (table in text), notes item 25"
@@ -171,7 +196,9 @@ def table(ds: xr.Dataset):
         "method_difference": ds.method_difference.values, "paper_value": ds.paper_value.values,
         "relative_difference": ds.relative_difference.values,
         "value_over_delta3": ds.scaled_value.values,
-        "relative_difference_over_delta2": ds.relative_difference.values / ds.delta.values**2})
+        "relative_difference_over_delta2": ds.relative_difference.values / ds.delta.values**2,
+        "morris_truncation": ds.morris_truncation.values,
+        "thesis_leading_term": ds.thesis_leading_term.values})
 
 
 def rate_table(ds: xr.Dataset):

@@ -14,7 +14,7 @@ MARKERS = {"proposed": "o", "morris": "s", "constant": "^"}
 
 def fig4_2d_table(ds):
     """The §4.2.1 bracket against delta (slope 3) and the relative gap to the printed values."""
-    fig, (a, b) = plt.subplots(1, 2, figsize=(8, 3.4))
+    fig, (a, b, c) = plt.subplots(1, 3, figsize=(11.5, 3.4))
     d = ds.delta.values
     a.loglog(d, ds.value, "o-", label="ours: eps |B ∩ U|")
     a.loglog(d, ds.paper_value, "x", ms=8, label="printed (§4.2.1)")
@@ -28,10 +28,16 @@ def fig4_2d_table(ds):
     reference_slope(b, d, rel, 2)
     b.set_xlabel(r"$\delta$")
     b.legend()
-    for ax in (a, b):
+    c.loglog(d, np.abs(ds.thesis_leading_term), "x-", label=r"thesis: $w\,\partial_1 u\,\times$ bracket")
+    c.loglog(d, np.abs(ds.morris_truncation), "o-", label="Morris truncation at x* (exact)")
+    reference_slope(c, d, np.abs(ds.thesis_leading_term.values), -1)
+    c.set_xlabel(r"$\delta$")
+    c.legend(fontsize=8)
+    for ax in (a, b, c):
         ax.xaxis.set_minor_formatter(NullFormatter())
     caption(fig, "§4.2.1 bracket at x* = (1 + δ/3, 0): ours = ε|B_δ(x*) ∩ U| scales as δ³; "
-                 "the printed values exceed it by ≈ 0.35 δ² (relative)")
+                 "the printed values exceed it by ≈ 0.35 δ² (relative); right: the Morris truncation "
+                 "error at x* stays O(1), not O(1/δ)")
     return fig
 
 

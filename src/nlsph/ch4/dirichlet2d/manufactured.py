@@ -28,6 +28,14 @@ def exact(x1, x2):
     return AMPLITUDE * p0 * (1.0 + 0.5 * x1 + 0.25 * x1 * x2)
 
 
+def d1(x1, x2):
+    """du/dx1 = A (2 x1 psi' g + psi (1/2 + x2/4))."""
+    s = x1 * x1 + x2 * x2
+    p0, p1, _ = _psi(s)
+    g = 1.0 + 0.5 * x1 + 0.25 * x1 * x2
+    return AMPLITUDE * (2.0 * x1 * p1 * g + p0 * (0.5 + 0.25 * x2))
+
+
 def source(x1, x2):
     """f = -Delta u, exactly: -[g (4 psi' + 4 s psi'') + 4 psi' (x · grad g)] (Delta g = 0)."""
     s = x1 * x1 + x2 * x2
