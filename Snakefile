@@ -17,6 +17,8 @@ include: "workflow/rules/ch3.smk"
 CHAPTER_TARGETS["ch3"], _n = ALL_TARGETS[_n:], len(ALL_TARGETS)
 include: "workflow/rules/ch4_1d.smk"
 CHAPTER_TARGETS["ch4_1d"], _n = ALL_TARGETS[_n:], len(ALL_TARGETS)
+include: "workflow/rules/ch4_2d.smk"
+CHAPTER_TARGETS["ch4_2d"], _n = ALL_TARGETS[_n:], len(ALL_TARGETS)
 
 
 rule all:

@@ -115,3 +115,12 @@ ch3:
     path_delta0: 0.4
     path_N0: 8
     path_levels: 3
+ch4_2d:
+  dirichlet_2d_table:
+    deltas: [0.1, 0.05, 0.025, 0.0125]
+    eps_ratio: 0.3333333333333333
+  dirichlet_2d:
+    deltas: [0.2, 0.1, 0.05]
+    h_ratio: 3
+    methods: [proposed, morris, constant]
+    map_delta: 0.1
