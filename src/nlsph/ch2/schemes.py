@@ -72,7 +72,7 @@ def positions(s0, c0, t, x, b1=1.0):
 
 
 @numba.njit(cache=True)
-def _source(x, t, coef, side, out):
+def _source(cosx, sinx, t, coef, side, out):
     # f_j = Re sum_k C_k(t) z_j^k with z_j = exp(i x_j); coef[s, k+K, m] multiplies exp(i(m-1)t)
     K = (coef.shape[1] - 1) // 2
     et = np.array([complex(math.cos(t), -math.sin(t)), 1.0 + 0.0j,
@@ -82,9 +82,9 @@ def _source(x, t, coef, side, out):
         for k in range(coef.shape[1]):
             for m in range(3):
                 C[s, k] += coef[s, k, m] * et[m]
-    for j in range(x.size):
+    for j in range(out.size):
         s = side[j]
-        z = complex(math.cos(x[j]), math.sin(x[j]))
+        z = complex(cosx[j], sinx[j])
         zk = 1.0 + 0.0j
         acc = C[s, K].real
         for k in range(1, K + 1):
@@ -236,6 +236,8 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):
     f = np.empty(n)
     ue = np.empty(3 * n)
     cx = np.empty(n)
+    cxs = np.empty(n)
+    sxs = np.empty(n)
     be = np.empty(3 * n)
     che = np.empty(3 * n)
     hce = np.empty(3 * n)
@@ -245,12 +247,19 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):
     for step in range(n_steps):
         t = step * dt
         positions(s0, h0, t, x, b1)
+        eb = math.exp(b1 * t)
         for j in range(n):
-            c, sn = math.cos(x[j]), math.sin(x[j])
+            # half angle of x = 2 atan2(s0 e^{b1 t}, h0) without trigonometry
+            hs, hc = s0[j] * eb, h0[j]
+            rinv = 1.0 / math.sqrt(hs * hs + hc * hc)
+            hs *= rinv
+            hc *= rinv
+            c, sn = hc * hc - hs * hs, 2.0 * hs * hc
             chat = c0 + c2 * (2.0 * c * c - 1.0) - b1 * sn     # c_hat = c - b
             side[j] = 0 if (model == 2 or chat > 0.0) else 1
             cx[j] = b1 * c                                     # b'(x_j)
-            hc, hs = math.cos(0.5 * x[j]), math.sin(0.5 * x[j])
+            cxs[j] = c
+            sxs[j] = sn
             for p in range(3):
                 xe[p * n + j] = x[j] + (p - 1) * TWO_PI
                 ue[p * n + j] = u[j]
@@ -259,7 +268,7 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):
                 sign = 1.0 if p == 1 else -1.0              # half angle of x -+ 2 pi
                 hce[p * n + j] = sign * hc
                 hse[p * n + j] = sign * hs
-        _source(x, t, coef, side, f)
+        _source(cxs, sxs, t, coef, side, f)
         if model == 1:
             count += _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un)
         else:
