@@ -27,3 +27,4 @@ test: $(STAMP)
 
 benchmark: $(STAMP)
 	$(BIN)/python workflow/scripts/benchmark.py
+	$(BIN)/python -m nlsph.ch4.dirichlet1d.benchmark

@@ -30,7 +30,6 @@ def fig3_symbol_bounds(ds):
     axs[1].set(xlabel="$\\delta$", ylabel="$\\max |\\lambda|/|\\xi|$ (lattice)", title="upper bound $2\\sqrt{2}$")
     axs[2].set(xlabel="$k=\\delta|\\xi|$", ylabel="$\\min_n |\\lambda_1|$", title="profile in $k$")
     axs[0].legend(fontsize=6, ncol=2)
-    fig.tight_layout()
     return fig
 
 
@@ -66,7 +65,6 @@ def fig3_stokes(ds, dsu):
     axs[1].set(xlabel="$\\delta$", ylabel="$L^2(0,T;L^2)$ error", title="unsteady Stokes (Prop. 3)")
     for ax in axs:
         ax.legend(fontsize=7)
-    fig.tight_layout()
     return fig
 
 
@@ -88,7 +86,6 @@ def fig3_navier(ds, dsd):
     axs[1].set(xlabel="$\\delta$", ylabel="relative energy error", title="steady Navier, $V_\\delta$ norm")
     axs[2].set(xlabel="$\\delta$", ylabel="$L^2(0,T;L^2)$ error", title="dynamic Navier (Prop. 6)")
     axs[0].legend(fontsize=6)
-    fig.tight_layout()
     return fig
 
 
@@ -101,7 +98,6 @@ def fig3_rho(ds):
     ax.axhline(0, color="0.5", lw=0.6)
     ax.set(xlabel="$a$ ($\\delta=1$)", ylabel="$\\rho_1(a)$", title="Lemma 15: $\\rho_\\delta$ of (3.25)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
     return fig
 
 
@@ -117,5 +113,4 @@ def fig3_spectral(ds):
     reference_slope(axs[1], ds.path_delta, ds.path_error, 1.0)
     axs[1].set(xlabel="$\\delta_j$ ($N_j = N_0 2^j$)", ylabel="relative error", title="joint path")
     axs[1].legend(fontsize=7)
-    fig.tight_layout()
     return fig
