@@ -20,17 +20,22 @@ from pathlib import Path
 
 import numpy as np
 
+# The dirty flag is about the code and config that produce the numbers, not about the
+# archived outputs (results/, figures/) that a regeneration rewrites.
+CODE_PATHS = ("src", "workflow", "Snakefile", "config", "pyproject.toml")
 PACKAGES = ("numpy", "scipy", "xarray", "netCDF4", "pandas", "matplotlib", "numba", "snakemake")
 _REPO = Path(__file__).resolve().parents[2]
 
 
 def git_state(repo: Path = _REPO) -> tuple[str, bool]:
-    """Return (commit, dirty) of the repository holding this package."""
+    """Return (commit, dirty) of the repository holding this package; dirty means
+    uncommitted changes to tracked files under CODE_PATHS."""
     try:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=repo, capture_output=True,
                                 text=True, check=True).stdout.strip()
-        status = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                                cwd=repo, capture_output=True, text=True, check=True).stdout
+        status = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--",
+                                 *CODE_PATHS], cwd=repo, capture_output=True, text=True,
+                                check=True).stdout
         return commit, bool(status.strip())
     except (OSError, subprocess.CalledProcessError):
         return "unknown", True
