@@ -33,16 +33,23 @@ def caption(fig, text: str) -> None:
 
 
 def tidy_log_axes(fig) -> None:
-    """Minor tick labels on log axes only at mantissas 2 and 5 (compact, no collisions)."""
-    from matplotlib.ticker import FuncFormatter
+    """Minor tick labels on log axes: none when the axis spans more than about one
+    decade, else only at mantissas 2 and 5 (compact, no collisions)."""
+    from matplotlib.ticker import FuncFormatter, NullFormatter
 
     def label(v, _pos):
         m = v / 10 ** np.floor(np.log10(v) + 1e-9)
         return f"{v:.0e}".replace("e-0", "e-").replace("e+0", "e") if round(m) in (2, 5) else ""
 
     for ax in fig.axes:
-        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
-            if scale == "log":
+        for axis, scale, lim in ((ax.xaxis, ax.get_xscale(), ax.get_xlim()),
+                                 (ax.yaxis, ax.get_yscale(), ax.get_ylim())):
+            if scale != "log":
+                continue
+            lo, hi = sorted(lim)
+            if lo > 0 and np.log10(hi / lo) > 1.3:
+                axis.set_minor_formatter(NullFormatter())
+            else:
                 axis.set_minor_formatter(FuncFormatter(label))
                 axis.set_tick_params(which="minor", labelsize=7)
 
