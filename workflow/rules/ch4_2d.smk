@@ -4,6 +4,7 @@ CH4_2D = chapter_config("ch4_2d", "ch4_2d.schema.yaml", "nlsph.ch4.dirichlet2d.e
 CODE_CH4_2D = code_hash(*(f"ch4/dirichlet2d/{m}.py" for m in
                           ("__init__", "geometry", "weights", "solver", "manufactured", "experiments",
                            "table")), "io.py")
+CODE_CH4_2D_TABLE = code_hash("rates.py")
 CODE_CH4_2D_FIG = code_hash("ch4/dirichlet2d/figures.py", "plotting.py", "nlsph.mplstyle")
 
 rule dirichlet_2d_table:
@@ -17,7 +18,7 @@ rule table_dirichlet_2d_table:
     input: rules.dirichlet_2d_table.output
     output: **table_outputs("dirichlet_2d_table")
     params: module="nlsph.ch4.dirichlet2d.experiments", function="table",
-            title="§4.2.1 bracket: eps |B ∩ U| (two methods) against the printed values", code=CODE_CH4_2D
+            title="§4.2.1 bracket: eps |B ∩ U| (two methods) against the printed values", code=CODE_CH4_2D + CODE_CH4_2D_TABLE
     script: "../scripts/make_table.py"
 
 rule dirichlet_2d:
@@ -31,7 +32,7 @@ rule table_dirichlet_2d:
     input: rules.dirichlet_2d.output
     output: **table_outputs("dirichlet_2d")
     params: module="nlsph.ch4.dirichlet2d.experiments", function="rate_table",
-            title="§4.2.1: max error against delta (expected: thesis Prop. 12 and §4.2.1)", code=CODE_CH4_2D
+            title="§4.2.1: max error against delta (expected: thesis Prop. 12 and §4.2.1)", code=CODE_CH4_2D + CODE_CH4_2D_TABLE
     script: "../scripts/make_table.py"
 
 rule benchmark_ch4_2d:
