@@ -47,7 +47,7 @@ def tidy_log_axes(fig) -> None:
             if scale != "log":
                 continue
             lo, hi = sorted(lim)
-            if lo > 0 and np.log10(hi / lo) > 1.3:
+            if lo > 0 and np.log10(hi / lo) > 1.6:
                 axis.set_minor_formatter(NullFormatter())
             else:
                 axis.set_minor_formatter(FuncFormatter(label))
