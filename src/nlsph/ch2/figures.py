@@ -47,42 +47,54 @@ def _ac(ds, title, models, bar):
     return fig
 
 
+# figure -> (builder, its arguments, caption saying what the thesis figure shows)
+_SPECS = {
+    "fig2_1": (_fixed, ("I", "Fig. 2.1 (Model I)"),
+               "Thesis Fig. 2.1: Model I schemes (2.10), (2.12) with the singular kernel 1/(delta z), "
+               "delta = 0.2 fixed, dt = h/4; expected first order in h (Theorems 2, 3)."),
+    "fig2_2": (_ac, ("Fig. 2.2: Model I (singular kernel), asymptotic compatibility", ["I"], False),
+               "Thesis Fig. 2.2: error against the local solution along delta = 4h, sqrt(h), h^2; each "
+               "panel has its own horizontal scale max(h, delta); expected first order (Theorems 2, 3)."),
+    "fig2_3": (_fixed, ("II", "Fig. 2.3 (Model II)"),
+               "Thesis Fig. 2.3: Model II schemes (2.21), (2.23), cubic B-spline kernel with support "
+               "delta_bar = 0.2, dt = h/8; expected first order in h (Theorems 5, 6)."),
+    "fig2_4": (_ac, ("Fig. 2.4: Model II (B-spline kernel), asymptotic compatibility", ["II"], True),
+               "Thesis Fig. 2.4: error against the local solution along delta_bar = 4h, sqrt(h), h^2; "
+               "expected first order in max(h, delta_bar) (Theorems 5, 6)."),
+    "fig2_5": (_ac, ("Fig. 2.5: Model I (m1, one-sided B-spline) vs Model II (m2), $\\Delta t = h/8$",
+                     ["I", "II"], True),
+               "Thesis Fig. 2.5: the thesis finds Model II more accurate except for delta = sqrt(h) "
+               "with the fully nonlocal schemes; see results/tables/model_comparison_accuracy.md."),
+}
+
+
+def _figure(name, ds):
+    builder, args, text = _SPECS[name]
+    fig = builder(ds, *args)
+    caption(fig, text)
+    return fig
+
+
 def fig2_1(ds):
     """Figure 2.1: Model I, singular kernel, delta = 0.2, first order in h."""
-    fig = _fixed(ds, "I", "Fig. 2.1 (Model I)")
-    caption(fig, "Thesis Fig. 2.1: Model I schemes (2.10), (2.12) with the singular kernel 1/(delta z), "
-            "delta = 0.2 fixed, dt = h/4; expected first order in h (Theorems 2, 3).")
-    return fig
+    return _figure("fig2_1", ds)
 
 
 def fig2_2(ds):
     """Figure 2.2: Model I, AC paths delta = 4h, sqrt(h), h^2; order 1 in max(h, delta)."""
-    fig = _ac(ds, "Fig. 2.2: Model I (singular kernel), asymptotic compatibility", ["I"], False)
-    caption(fig, "Thesis Fig. 2.2: error against the local solution along delta = 4h, sqrt(h), h^2; "
-            "each panel has its own horizontal scale max(h, delta); expected first order (Theorems 2, 3).")
-    return fig
+    return _figure("fig2_2", ds)
 
 
 def fig2_3(ds):
     """Figure 2.3: Model II, B-spline kernel, delta_bar = 0.2."""
-    fig = _fixed(ds, "II", "Fig. 2.3 (Model II)")
-    caption(fig, "Thesis Fig. 2.3: Model II schemes (2.21), (2.23), cubic B-spline kernel with support "
-            "delta_bar = 0.2, dt = h/8; expected first order in h (Theorems 5, 6).")
-    return fig
+    return _figure("fig2_3", ds)
 
 
 def fig2_4(ds):
     """Figure 2.4: Model II, AC paths in delta_bar."""
-    fig = _ac(ds, "Fig. 2.4: Model II (B-spline kernel), asymptotic compatibility", ["II"], True)
-    caption(fig, "Thesis Fig. 2.4: error against the local solution along delta_bar = 4h, sqrt(h), h^2; "
-            "expected first order in max(h, delta_bar) (Theorems 5, 6).")
-    return fig
+    return _figure("fig2_4", ds)
 
 
 def fig2_5(ds):
     """Figure 2.5: Model I (one-sided B-spline) against Model II, per AC path; m1/m2 as in the thesis."""
-    fig = _ac(ds, "Fig. 2.5: Model I (m1, one-sided B-spline) vs Model II (m2), $\\Delta t = h/8$",
-              ["I", "II"], True)
-    caption(fig, "Thesis Fig. 2.5: the thesis finds Model II more accurate except for delta = sqrt(h) "
-            "with the fully nonlocal schemes; see results/tables/model_comparison_accuracy.md.")
-    return fig
+    return _figure("fig2_5", ds)
