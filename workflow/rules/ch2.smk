@@ -72,8 +72,8 @@ rule model_comparison_accuracy:
 rule benchmark_ch2:
     input: expand("results/ch2/{name}.nc", name=CH2)
     output: "results/benchmarks/ch2.csv"
-    params: code=CODE_CH2["benchmark"]
-    script: "../scripts/benchmark_ch2.py"
+    params: module="nlsph.ch2.benchmark", function="benchmark_table", code=CODE_CH2["benchmark"]
+    script: "../scripts/make_summary.py"
 
 
 ALL_TARGETS.extend(

@@ -66,7 +66,7 @@ for _fig, (_fn, _exps) in CH3_FIGURES.items():
 rule benchmark_ch3:
     input: [f"results/ch3/{n}.nc" for n in CH3]
     output: "results/benchmarks/ch3.csv"
-    params: code=code_hash("ch3/benchmark.py")
-    script: "../scripts/benchmark_ch3.py"
+    params: module="nlsph.ch3.benchmark", function="benchmark_table", code=code_hash("ch3/benchmark.py")
+    script: "../scripts/make_summary.py"
 
 ALL_TARGETS.append("results/benchmarks/ch3.csv")

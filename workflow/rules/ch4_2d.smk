@@ -38,8 +38,8 @@ rule table_dirichlet_2d:
 rule benchmark_ch4_2d:
     input: rules.dirichlet_2d.output
     output: "results/benchmarks/ch4_2d.csv"
-    params: code=CODE_CH4_2D
-    script: "../scripts/ch4_2d_benchmark.py"
+    params: module="nlsph.ch4.dirichlet2d.benchmark", function="write_benchmark", code=code_hash("ch4/dirichlet2d/benchmark.py")
+    script: "../scripts/make_summary.py"
 
 rule fig4_2d_table:
     input: rules.dirichlet_2d_table.output

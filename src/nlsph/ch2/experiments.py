@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import time
+from functools import lru_cache
 
 import numpy as np
 import pandas as pd
@@ -29,8 +30,6 @@ from .schemes import simulate
 PATHS = {"4h": lambda h: 4.0 * h, "sqrt_h": math.sqrt, "h2": lambda h: h * h}
 PATH_LABELS = {"4h": r"$\delta = 4h$", "sqrt_h": r"$\delta = \sqrt{h}$", "h2": r"$\delta = h^2$"}
 EQUATIONS = {("I", 1): "(2.10)", ("I", 2): "(2.12)", ("II", 1): "(2.21)", ("II", 2): "(2.23)"}
-FIGURES = {"model1_fixed": "Figure 2.1", "model1_ac": "Figure 2.2", "model2_fixed": "Figure 2.3",
-           "model2_ac": "Figure 2.4", "model_comparison": "Figure 2.5"}
 ORDER_WINDOW = (0.8, 1.2)   # least-squares order accepted as "first order"
 MODEL_KERNELS = {"I": ("singular", "bspline_onesided"), "II": ("bspline",)}
 
@@ -66,18 +65,24 @@ def check(name: str, cfg: dict) -> None:
         raise ValueError("model_comparison computes Model I and reuses model2_ac for Model II")
 
 
+@lru_cache(maxsize=None)
+def source_coefficients(model: str, kernel_name: str, scheme: int, R: float,
+                        local: bool) -> np.ndarray:
+    """Packed source of one (model, kernel, scheme, R): shared by every N at that R."""
+    if local:
+        return sources.coefficients([sources.local_source()])
+    kernel = get_kernel(kernel_name)
+    if model == "I":
+        return sources.coefficients([sources.model1_source(kernel, R, scheme, +1),
+                                     sources.model1_source(kernel, R, scheme, -1)])
+    return sources.coefficients([sources.model2_source(kernel, R, scheme)])
+
+
 def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_dt: float,
                  T: float, local: bool) -> dict:
     """One particle run; returns error, dt, n_steps, interactions and run time."""
     kernel = get_kernel(kernel_name)
-    if local:
-        polys = [sources.local_source()]
-    elif model == "I":
-        polys = [sources.model1_source(kernel, R, scheme, +1),
-                 sources.model1_source(kernel, R, scheme, -1)]
-    else:
-        polys = [sources.model2_source(kernel, R, scheme)]
-    coef = sources.coefficients(polys)
+    coef = source_coefficients(model, kernel_name, scheme, float(R), local)
     h = 2.0 * math.pi / N
     steps = n_steps(h, c_dt, T)
     dt = T / steps

@@ -6,9 +6,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..plotting import caption, reference_slope
-from .experiments import PATH_LABELS
+from .experiments import EQUATIONS, PATH_LABELS
 
-SCHEME_EQ = {"I": {1: "(2.10)", 2: "(2.12)"}, "II": {1: "(2.21)", 2: "(2.23)"}}
 MARKERS = {1: "o", 2: "s"}
 
 
@@ -16,7 +15,7 @@ def _fixed(ds, model, title):
     fig, ax = plt.subplots()
     for s in ds.scheme.values:
         e = ds.error.sel(scheme=s).values
-        ax.loglog(ds.h, e, marker=MARKERS[int(s)], label=f"Scheme {int(s)} {SCHEME_EQ[model][int(s)]}")
+        ax.loglog(ds.h, e, marker=MARKERS[int(s)], label=f"Scheme {int(s)} {EQUATIONS[(model, int(s))]}")
     reference_slope(ax, ds.h.values, ds.error.sel(scheme=ds.scheme.values[0]).values, 1.0)
     delta = float(ds.delta) if ds.delta.ndim == 0 else float(ds.delta.values.ravel()[0])
     dname = r"\delta" if model == "I" else r"\bar\delta"
@@ -37,7 +36,7 @@ def _ac(ds, title, models, bar):
             for s in ds.scheme.values:
                 tag = f"m{1 if m == 'I' else 2} scheme" if len(models) > 1 else "Scheme"
                 ax.loglog(x, err.sel(path=p, scheme=s).values, ls="-" if m == "I" else "--",
-                          marker=MARKERS[int(s)], label=f"{tag} {int(s)} {SCHEME_EQ[m][int(s)]}")
+                          marker=MARKERS[int(s)], label=f"{tag} {int(s)} {EQUATIONS[(m, int(s))]}")
         ref = ds.error.sel(model=models[-1]) if "model" in ds.dims else ds.error
         reference_slope(ax, x, ref.sel(path=p, scheme=ds.scheme.values[0]).values, 1.0)
         ax.set(xlabel=rf"$\max(h, {d})$", title=PATH_LABELS[str(p)].replace(r"\delta", d))

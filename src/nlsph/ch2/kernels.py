@@ -22,17 +22,9 @@ from typing import Callable
 
 import numpy as np
 
-# cubic B-spline rho on [0, 2] (notes item 4)
-def rho(s):
-    """Cubic B-spline rho(s), s >= 0, with int_R rho = 1 (thesis section 2.3.2)."""
-    s = np.abs(np.asarray(s, float))
-    inner = (2.0 / 3.0) * (1.0 - 1.5 * s**2 + 0.75 * s**3)
-    outer = (1.0 / 6.0) * (2.0 - np.minimum(s, 2.0)) ** 3
-    return np.where(s <= 1.0, inner, np.where(s <= 2.0, outer, 0.0))
-
-
+# cubic B-spline rho on [0, 2] (notes item 4); rho itself lives in schemes.py (compiled)
 def drho(s):
-    """rho'(s) for s >= 0."""
+    """rho'(s) for s >= 0 of the cubic B-spline (thesis section 2.3.2)."""
     s = np.asarray(s, float)
     inner = (2.0 / 3.0) * (-3.0 * s + 2.25 * s**2)
     outer = -0.5 * (2.0 - np.minimum(s, 2.0)) ** 2
