@@ -1,34 +1,32 @@
-# Replication pipeline for H. Lee (2021). `snakemake -j2` regenerates every figure
-# and rate table from config/config.yaml; `--configfile config/quick.yaml` runs the
-# small sizes used by the tests. `snakemake -j2 chapter_ch3` builds one chapter.
+# Replication pipeline for H. Lee (2021). `snakemake -j2` regenerates every figure and
+# rate table from config/config.yaml; `--configfile FILE` runs FILE instead (the whole
+# configuration, e.g. config/quick.yaml); `snakemake -j2 chapter_ch3` builds one chapter.
+# The rules are generated from the registries in src/nlsph/<chapter>/registry.py.
+import sys
 from pathlib import Path
 
-REPO = Path(workflow.basedir)
+from snakemake.utils import min_version
 
-configfile: str(REPO / "config" / "config.yaml")
+min_version("9.0")
+
+REPO = Path(workflow.basedir)
+# this checkout's sources, for the parse and (PYTHONPATH in common.smk) for every job
+sys.path.insert(0, str(REPO / "src"))
+
 
 include: "workflow/rules/common.smk"
 
-CHAPTER_TARGETS = {}
-_n = len(ALL_TARGETS)
-include: "workflow/rules/ch2.smk"
-CHAPTER_TARGETS["ch2"], _n = ALL_TARGETS[_n:], len(ALL_TARGETS)
-include: "workflow/rules/ch3.smk"
-CHAPTER_TARGETS["ch3"], _n = ALL_TARGETS[_n:], len(ALL_TARGETS)
-include: "workflow/rules/ch4_1d.smk"
-CHAPTER_TARGETS["ch4_1d"], _n = ALL_TARGETS[_n:], len(ALL_TARGETS)
-include: "workflow/rules/ch4_2d.smk"
-CHAPTER_TARGETS["ch4_2d"], _n = ALL_TARGETS[_n:], len(ALL_TARGETS)
-
 
 rule all:
-    input:
-        ALL_TARGETS,
     default_target: True
+    input:
+        [t for block in TARGETS for t in TARGETS[block]],
 
 
-for _chapter, _targets in CHAPTER_TARGETS.items():
+for _block, _targets in TARGETS.items():
 
     rule:
-        name: f"chapter_{_chapter}"
-        input: _targets
+        name:
+            f"chapter_{_block}"
+        input:
+            _targets,

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from nlsph.ch2 import experiments
+from nlsph.ch2 import runs as experiments
+from nlsph.ch2 import tables
 from nlsph.ch2.schemes import positions, simulate
 
 from conftest import load_config
@@ -66,8 +67,8 @@ def test_first_order_on_quick_config(name):
     """Least-squares order against h (fixed) or max(h, delta) (AC) within ORDER_WINDOW."""
     cfg = QUICK[name]
     ds = experiments.run(cfg)
-    table = experiments.rate_table(ds)
-    lo, hi = experiments.ORDER_WINDOW
+    table = tables.rate_table(ds)
+    lo, hi = tables.ORDER_WINDOW
     fits = table.groupby([c for c in ("path", "scheme") if c in table])["lsq_order"].first()
     assert ((fits >= lo) & (fits <= hi)).all(), fits
     assert np.all(ds.error.values < 0.2)

@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 
 from conftest import REPO, load_config
-from nlsph.ch3.experiments import ORDER_WINDOW
-from nlsph.ch3.experiments.navier_steady import expected_order
+from nlsph.ch3.tables import ORDER_WINDOW, expected_order
 from nlsph.config import ConfigError, validate_chapter
 from nlsph.rates import lsq_order
 

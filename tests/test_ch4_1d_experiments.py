@@ -127,7 +127,7 @@ def _bad(name, **change):
 def test_config_errors_name_key_and_rule(change, msg):
     with pytest.raises(ConfigError, match=msg):
         validate_chapter(_bad("dirichlet_1d", **change), "ch4_1d", SCHEMA,
-                         "nlsph.ch4.dirichlet1d.experiments")
+                         "nlsph.ch4.dirichlet1d.checks")
 
 
 def test_check_rejects_delta_not_smaller_than_domain():

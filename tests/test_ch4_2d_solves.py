@@ -6,7 +6,8 @@ import pytest
 import yaml
 
 from nlsph.ch4.dirichlet2d import manufactured as mf
-from nlsph.ch4.dirichlet2d.experiments import check, rate_table, run
+from nlsph.ch4.dirichlet2d.experiments import check, run
+from nlsph.ch4.dirichlet2d.tables import rate_table
 from nlsph.ch4.dirichlet2d.solver import Discretization
 from nlsph.config import ConfigError, validate_chapter
 

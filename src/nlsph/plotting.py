@@ -55,11 +55,31 @@ def tidy_log_axes(fig) -> None:
 
 
 def save(fig, pdf_path, png_path=None) -> None:
-    """Save a figure as PDF (and PNG), then close it."""
+    """Save a figure as PDF (and PNG), then close it.
+
+    No creation date or other run-dependent metadata is written, so a rerun that
+    changes no number leaves the files byte-identical.  Each file is written to a
+    temporary name and renamed, so a killed job leaves no truncated figure.
+    """
+    import os
+    import tempfile
+
     tidy_log_axes(fig)
     pdf_path = Path(pdf_path)
     pdf_path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(pdf_path)
+    targets = [(pdf_path, "pdf", {"metadata": {"CreationDate": None, "ModDate": None}})]
     if png_path is not None:
-        fig.savefig(png_path, dpi=150)
+        targets.append((Path(png_path), "png", {"dpi": 150, "metadata": {"Software": None}}))
+    mask = os.umask(0)
+    os.umask(mask)
+    for path, fmt, kw in targets:
+        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+        os.close(fd)
+        try:
+            fig.savefig(tmp, format=fmt, **kw)
+            os.chmod(tmp, 0o666 & ~mask)
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
     plt.close(fig)

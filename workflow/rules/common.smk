@@ -1,54 +1,104 @@
-# Config validation, code hashes and the list of final targets.
-# Every chapter file appends its figures and tables to ALL_TARGETS.
-import hashlib
+# The pipeline's rules, generated from the chapters' registries (nlsph.<chapter>.registry).
+# Every job runs `python -m nlsph.jobs '<spec>'`; see nlsph.registry for the job kinds.
+import json
+import re
+import sys
+from collections import defaultdict
 
-from snakemake.utils import validate
+from nlsph.config import check_resources, load_config, validate_config
+from nlsph.freshness import reconcile, remove_stale_tmp
+from nlsph.registry import assign_stamps, chapters, plan
 
-from nlsph.config import validate_chapter
-
-SRC = REPO / "src" / "nlsph"
 SCHEMAS = REPO / "workflow" / "schemas"
-ALL_TARGETS = []
+CHAPTERS = chapters()
+
+# the whole configuration: --configfile if given (no fallback to the paper file)
+_cfg = load_config(workflow.overwrite_configfiles, workflow.config_settings.config,
+                   REPO / "config" / "config.yaml")
+config.clear()
+config.update(_cfg)
+LIMITS = validate_config(config, CHAPTERS, SCHEMAS)
+
+JOBS = plan(config)
+assign_stamps(JOBS)
+check_resources(JOBS, LIMITS)
+if workflow.is_main_process:
+    remove_stale_tmp("results", "figures")
+    FRESHNESS = reconcile(JOBS)
+
+# jobs use the threads their rule declares, no more (BLAS, numba)
+THREAD_ENV = " ".join(f"{v}={{threads}}" for v in (
+    "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"))
+RUN = (f"{THREAD_ENV} NUMBA_CACHE_DIR=.snakemake/numba-cache PYTHONPATH={REPO / 'src'} "
+       f"{sys.executable} -m nlsph.jobs")
 
 
-def code_hash(*parts):
-    """Hash of the library sources a job depends on (Snakemake does not see imports).
-
-    Passed as a param, so editing a module reruns exactly the jobs that use it.
-    """
-    h = hashlib.sha256()
-    for part in parts:
-        path = SRC / part
-        files = sorted(path.rglob("*.py")) if path.is_dir() else [path]
-        if not files or not all(f.is_file() for f in files):
-            raise ValueError(f"code_hash: no source file at {path}")
-        for f in files:
-            h.update(f.relative_to(SRC).as_posix().encode())
-            h.update(f.read_bytes())
-    return h.hexdigest()[:16]
+def level_pattern(path, level):
+    return path.replace(f"/{level}.", "/{level}.")
 
 
-def canonical(block):
-    """Config block with keys sorted recursively: reordering keys in a YAML file must
-    not look like a parameter change to Snakemake."""
-    if isinstance(block, dict):
-        return {k: canonical(block[k]) for k in sorted(block)}
-    if isinstance(block, list):
-        return [canonical(v) for v in block]
-    return block
+def _spec(by_level):
+    return lambda wc: json.dumps(by_level[wc.level].spec)
 
 
-def chapter_config(chapter, schema, module=None):
-    """Validate config[chapter] (schema, then module.check); return it with sorted keys."""
-    validate_chapter(config, chapter, SCHEMAS / schema, module)
-    if chapter in config:
-        validate(config[chapter], str(SCHEMAS / schema))
-    return canonical(config.get(chapter, {}))
+def _res(by_level, key):
+    return lambda wc: by_level[wc.level].resources.get(key, 1)
 
 
-def figure_outputs(stem):
-    return {"pdf": f"figures/{stem}.pdf", "png": f"figures/{stem}.png"}
+RULES = defaultdict(list)
+for _job in JOBS:
+    RULES[_job.rule].append(_job)
+TARGETS = defaultdict(list)       # chapter block -> final outputs
 
+for _rule, _jobs in RULES.items():
+    _j = _jobs[0]
+    if _j.role in ("table", "figure", "summary"):
+        TARGETS[_j.block].extend(_j.outputs.values())
+    if _j.level is None:
 
-def table_outputs(name):
-    return {"csv": f"results/tables/{name}.csv", "md": f"results/tables/{name}.md"}
+        rule:
+            name:
+                _rule
+            input:
+                _j.inputs + _j.sources,
+            output:
+                **_j.outputs,
+                stamp=_j.stamp_file,
+            log:
+                _j.log,
+            benchmark:
+                _j.benchmark
+            threads: _j.threads
+            resources:
+                mem_mb=_j.resources.get("mem_mb", 1000),
+                runtime=_j.resources.get("runtime", 10),
+            params:
+                job=json.dumps(_j.spec),
+            shell:
+                RUN + " {params.job:q} 2> {log}"
+
+    else:
+        _by = {j.level: j for j in _jobs}
+
+        rule:
+            name:
+                _rule
+            input:
+                _j.sources,
+            output:
+                **{k: level_pattern(v, _j.level) for k, v in _j.outputs.items()},
+                stamp=level_pattern(_j.stamp_file, _j.level),
+            log:
+                level_pattern(_j.log, _j.level),
+            benchmark:
+                level_pattern(_j.benchmark, _j.level)
+            wildcard_constraints:
+                level="|".join(re.escape(k) for k in _by),
+            threads: _j.threads
+            resources:
+                mem_mb=_res(_by, "mem_mb"),
+                runtime=_res(_by, "runtime"),
+            params:
+                job=_spec(_by),
+            shell:
+                RUN + " {params.job:q} 2> {log}"

@@ -6,7 +6,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..plotting import caption, reference_slope
-from .experiments import EQUATIONS, PATH_LABELS
+from .labels import EQUATIONS, PATH_LABELS
 
 MARKERS = {1: "o", 2: "s"}
 

@@ -1,6 +1,8 @@
-"""Chapter-3 experiments: one module per rule, each with ``run(cfg) -> xarray.Dataset``.
+"""Chapter-3 experiments: one module per rule, each with ``run(cfg) -> xarray.Dataset``
+and ``check(name, cfg)`` (the constraints the JSON schema cannot express, shared here).
 
-``check(name, cfg)`` holds the constraints the JSON schema cannot express.
+Tables live in ``nlsph.ch3.tables`` and figures in ``nlsph.ch3.figures``; the wiring
+(experiments, tables, figures) is listed in ``nlsph.ch3.registry``.
 """
 
 from __future__ import annotations
@@ -8,23 +10,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..kernels import REGISTRY
-
-EXPERIMENTS = ("symbol_bounds", "stokes_steady", "stokes_unsteady", "helmholtz", "navier_steady",
-               "navier_dynamic", "lemma15_kernel", "spectral_modes")
-ORDER_WINDOW = (0.8, 1.25)     # least-squares order in delta accepted as "order 1"
-
-
-def order_rows(series: dict, x, err, expected: float, window=ORDER_WINDOW, x_name: str = "delta"):
-    """Rate-table rows fitted over all levels (``fit='all'``) and, with four or more
-    levels, again over the three finest (``fit='finest3'``, the asymptotic range)."""
-    from nlsph.rates import series_rows
-
-    x, err = np.asarray(x, float), np.asarray(err, float)
-    rows = series_rows({**series, "fit": "all"}, x, err, expected, window, x_name)
-    if x.size >= 4:
-        rows += series_rows({**series, "fit": "finest3"}, x[-3:], err[-3:], expected, window, x_name)
-    return rows
-
 
 def check(name: str, cfg: dict) -> None:
     """Raise ValueError for constraints beyond the schema (named in the message)."""
@@ -48,3 +33,16 @@ def check(name: str, cfg: dict) -> None:
         path_top = cfg["path_N0"] * 2 ** (cfg["path_levels"] - 1)
         if path_top > cfg["N_ref"]:
             raise ValueError(f"path_N0 * 2^(path_levels-1) = {path_top} exceeds N_ref={cfg['N_ref']}")
+
+
+def estimate(cfg: dict) -> dict:
+    """Memory (MB) and run time (minutes) for the parse-time guard: the per-mode solves
+    hold a few dozen complex arrays over the N x N (or N_ref, 2K+1) Fourier lattice."""
+    sizes = [cfg.get(k) for k in ("N", "N_ref", "path_N0")]
+    sizes += [2 * cfg[k] + 1 for k in ("K", "map_K") if k in cfg]
+    flat = [int(v) for s in sizes if s is not None for v in (s if isinstance(s, list) else [s])]
+    n = max(flat, default=64) ** 2
+    if "path_levels" in cfg:
+        n = max(n, (cfg["path_N0"] * 2 ** (cfg["path_levels"] - 1)) ** 2)
+    per_mode = 1280 + 32 * cfg.get("n_count", 1)        # ~40 complex 2-vectors, symbol samples
+    return {"mem_mb": 300 + n * per_mode / 1e6, "runtime": 1 + n * 1e-5}

@@ -15,7 +15,7 @@ import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
-from . import ORDER_WINDOW, order_rows
+from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 
 THESIS = "Theorem 8; notes item 18"
 
@@ -71,24 +71,3 @@ def run(cfg: dict) -> xr.Dataset:
     ds.n_angle.attrs["units"] = "rad"
     ds.attrs.update(thesis_reproduces=THESIS, kernel=cfg["kernel"], N=N)
     return ds
-
-
-def rate_table(ds):
-    """Checks per level; potentials' distance to the local ones with fitted order (expected 1)."""
-    import pandas as pd
-
-    from nlsph.rates import series_rows
-
-    rows = []
-    for fld in ds.field.values:
-        for th in ds.n_angle.values:
-            s = ds.sel(field=fld, n_angle=th)
-            for var in ("p_error", "q_error"):
-                rr = series_rows({"field": str(fld), "n_angle_over_pi": round(th / np.pi, 6),
-                                  "quantity": var}, ds.delta.values, s[var].values, 1.0,
-                                 ORDER_WINDOW, "delta")
-                for row, rc, dv, pb in zip(rr, s.reconstruction_error.values,
-                                           s.rotational_divergence.values, s.potential_bound.values):
-                    row.update(reconstruction_error=rc, rotational_divergence=dv, potential_bound=pb)
-                rows += rr
-    return pd.DataFrame(rows)

@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 from ..kernels import REGISTRY, SINE_1D, Kernel
+from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 
 THESIS = "Lemma 15 (3.25); Lemma 16 (3.26)-(3.28); sine example of section 3.3"
 TEST_MODES = ((1.0, 1.0), (3.0, 0.5), (7.0, 0.25))     # (xi, amplitude)
@@ -116,21 +117,3 @@ def run(cfg: dict) -> xr.Dataset:
                 "nonincreasing": ("kernel", [kernel_1d(n).nonincreasing for n in names])})
     ds.attrs.update(thesis_reproduces=THESIS, test_function="u = sin x + cos(3x)/2 + sin(7x)/4")
     return ds
-
-
-def table(ds):
-    """Mass, sign and energy identity per kernel and delta."""
-    import pandas as pd
-
-    rows = []
-    for nm in ds.kernel.values:
-        s = ds.sel(kernel=nm)
-        for d in ds.delta.values:
-            t = s.sel(delta=d)
-            rows.append({"kernel": str(nm), "nonincreasing": bool(s.nonincreasing), "delta": float(d),
-                         "mass": float(s.mass), "rho_min": float(s.rho_min),
-                         "closed_form_error": float(s.closed_form_error),
-                         "E_plus": float(t.E_plus), "E_minus": float(t.E_minus), "E_bond": float(t.E_bond),
-                         "rel_diff_bond": float(abs(t.E_bond / t.E_plus - 1)),
-                         "rel_diff_pm": float(abs(t.E_minus / t.E_plus - 1))})
-    return pd.DataFrame(rows)

@@ -15,8 +15,7 @@ import xarray as xr
 from scipy.special import roots_legendre
 
 from .. import fields, solvers, symbols
-from . import order_rows
-from .navier_steady import expected_order
+from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 
 THESIS = "Propositions 5-6; (3.23)-(3.24); notes items 16-17"
 
@@ -86,19 +85,3 @@ def run(cfg: dict) -> xr.Dataset:
     ds.attrs.update(thesis_reproduces=THESIS, kernel=cfg["kernel"], mu=mu, T=T, n_time=nt,
                     time_quadrature_check=tcheck)
     return ds
-
-
-def rate_table(ds):
-    """Fitted orders in delta (the thesis states convergence only; order 1 measured)."""
-    import pandas as pd
-
-    rows = []
-    mu = float(ds.attrs["mu"])
-    for var in ("error", "velocity_error", "energy_error"):
-        for ll in ds.lame_lambda.values:
-            expected, window = expected_order(ll, mu)
-            for th in ds.n_angle.values:
-                rows += order_rows({"quantity": var, "lame_lambda": float(ll),
-                                    "n_angle_over_pi": round(th / np.pi, 6)}, ds.delta.values,
-                                   ds[var].sel(lame_lambda=ll, n_angle=th).values, expected, window)
-    return pd.DataFrame(rows)

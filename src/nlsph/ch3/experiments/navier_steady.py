@@ -13,7 +13,7 @@ import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
-from . import ORDER_WINDOW, order_rows
+from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 
 THESIS = "Proposition 4; Lemmas 12-14; (3.19)-(3.22); notes item 16"
 
@@ -54,32 +54,3 @@ def run(cfg: dict) -> xr.Dataset:
     ds.attrs.update(thesis_reproduces=THESIS, kernel=cfg["kernel"], mu=mu,
                     forcing="f = (sin(x1 + 2 x2), cos(3 x1 - x2))")
     return ds
-
-
-def rate_table(ds):
-    """Fitted orders in delta for both norms, per Lame lambda and n (expected 1; 2 if lambda = -mu)."""
-    import pandas as pd
-
-    rows = []
-    mu = float(ds.attrs["mu"])
-    for var, norm in (("error", "L2"), ("energy_error", "energy")):
-        for ll in ds.lame_lambda.values:
-            expected, window = expected_order(ll, mu)
-            for th in ds.n_angle.values:
-                e = ds[var].sel(lame_lambda=ll, n_angle=th).values
-                rows += order_rows({"norm": norm, "lame_lambda": float(ll),
-                                    "n_angle_over_pi": round(th / np.pi, 6)}, ds.delta.values, e,
-                                   expected, window)
-    return pd.DataFrame(rows)
-
-
-def expected_order(lame_lambda, mu):
-    """Order 1 (Proposition 4); order 2 when lame_lambda = -mu.
-
-    The O(delta) part of ``M_delta - M_0`` is ``(lame_lambda + mu)`` times the
-    antisymmetric imaginary part ``i b (xi_hat a^T - a xi_hat^T)`` of ``lam lam^H``, while
-    ``|lam|^2 = |xi|^2 + O(delta^2)``; for ``lame_lambda = -mu``, ``M_delta = mu |lam|^2 I``.
-    """
-    if np.isclose(lame_lambda, -mu):
-        return 2.0, (1.8, 2.25)
-    return 1.0, ORDER_WINDOW

@@ -14,7 +14,7 @@ import numpy as np
 import xarray as xr
 
 from .. import fields, solvers, symbols
-from . import ORDER_WINDOW, order_rows
+from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 
 THESIS = "Lemma 11 / Proposition 1 with Fourier truncation; discussion section 3.4 (asymptotic compatibility)"
 
@@ -77,19 +77,3 @@ def run(cfg: dict) -> xr.Dataset:
                     reference_check=rel(ref_half, ref),
                     forcing="f = (exp(sin x1 cos x2), sin x2 exp(cos(x1 + x2)))")
     return ds
-
-
-def rate_table(ds):
-    """Errors against N (with the rate per doubling) and the path order in delta (expected 1)."""
-    import pandas as pd
-
-    from nlsph.rates import series_rows
-
-    rows = []
-    e = ds.error_N.values
-    for i, N in enumerate(ds.N.values):
-        rows.append({"series": "fixed_delta", "level": i, "x_name": "N", "x": int(N), "error": e[i],
-                     "log10_error_drop": np.nan if i == 0 else np.log10(e[i - 1] / e[i])})
-    rows += series_rows({"series": "path"}, ds.path_delta.values, ds.path_error.values, 1.0,
-                        ORDER_WINDOW, "delta")
-    return pd.DataFrame(rows)

@@ -11,7 +11,7 @@ import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
-from . import ORDER_WINDOW, order_rows
+from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 
 THESIS = "Proposition 1 (3.14); Lemma 11 (3.11)-(3.12); notes items 15, 19"
 
@@ -73,20 +73,3 @@ def run(cfg: dict) -> xr.Dataset:
     ds.attrs.update(thesis_reproduces=THESIS, kernel=cfg["kernel"],
                     forcing="f = (sin(x1 + 2 x2), cos(3 x1 - x2))")
     return ds
-
-
-def rate_table(ds):
-    """Fitted orders in delta per quantity and n (expected 1)."""
-    import pandas as pd
-
-    rows = []
-    for q in ds.quantity.values:
-        for th in ds.n_angle.values:
-            e = ds.error.sel(quantity=q, n_angle=th).values
-            rows += order_rows({"quantity": str(q), "n_angle_over_pi": round(th / np.pi, 6),
-                                 "forcing": "fixed"}, ds.delta.values, e, 1.0, ORDER_WINDOW)
-    # contrast case xi || n: u converges at order 2 (P_delta = P_0), p at order 1, div u = 0
-    for q, expected, window in (("u", 2.0, (1.8, 2.25)), ("p", 1.0, ORDER_WINDOW)):
-        rows += order_rows({"quantity": q, "n_angle_over_pi": 0.0, "forcing": "xi_parallel_n"},
-                           ds.delta.values, ds.error_xi_parallel_n.sel(quantity=q).values, expected, window)
-    return pd.DataFrame(rows)

@@ -13,7 +13,7 @@ import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
-from . import ORDER_WINDOW, order_rows
+from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 
 THESIS = "Propositions 2-3; (3.15)-(3.16); nonlocal Leray projector P_delta"
 
@@ -56,15 +56,3 @@ def run(cfg: dict) -> xr.Dataset:
                     initial_data="P_delta u0, u0 = curl(cos(x1+2x2) + sin(2x1-x2))",
                     forcing="f = (sin(x1 + 2 x2), cos(3 x1 - x2)), constant in time")
     return ds
-
-
-def rate_table(ds):
-    """Fitted orders in delta (the thesis omits the rate; order 1 as in the steady case)."""
-    import pandas as pd
-
-    rows = []
-    for var in ("error", "initial_projection_error"):
-        for th in ds.n_angle.values:
-            rows += order_rows({"quantity": var, "n_angle_over_pi": round(th / np.pi, 6)},
-                               ds.delta.values, ds[var].sel(n_angle=th).values, 1.0, ORDER_WINDOW)
-    return pd.DataFrame(rows)

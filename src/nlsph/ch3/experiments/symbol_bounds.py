@@ -19,6 +19,7 @@ import xarray as xr
 
 from .. import symbols
 from ..kernels import get
+from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 
 THESIS = "Theorem 7; Lemma 9; Lemma 10 (3.6)-(3.7); (3.1); (3.8); notes items 12-14"
 OPS = ("half", "full", "star")
@@ -144,21 +145,3 @@ def run(cfg: dict) -> xr.Dataset:
                     star_k=str(list(kvec)), map_delta=dm, map_kernel=kmap,
                     full_disk_kernel="omega = w/2 in (3.1) (exact on affine functions)")
     return ds
-
-
-def table(ds):
-    """Bounds per operator, kernel and delta (no order: Theorem 7 is a uniform bound)."""
-    import pandas as pd
-
-    rows = []
-    for op in ds.op.values:
-        for kern in ds.kernel.values:
-            for d in ds.delta.values:
-                s = ds.sel(op=op, kernel=kern, delta=d)
-                rows.append({"op": str(op), "kernel": str(kern), "delta": float(d),
-                             "min_abs": float(s.min_abs), "lower_envelope": float(s.lower_envelope),
-                             "max_ratio": float(s.max_ratio),
-                             "upper_bound_ok": bool(s.max_ratio <= 2 * np.sqrt(2)),
-                             "quadrature_check": float(ds.quadrature_check.sel(kernel=kern)),
-                             "im_anisotropy": float(ds.im_anisotropy.sel(kernel=kern))})
-    return pd.DataFrame(rows)

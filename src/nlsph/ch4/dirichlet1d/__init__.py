@@ -7,4 +7,4 @@ the exact-on-quadratics discretization of the four boundary treatments), ``solve
 ``tables``/``figures`` which only read results.
 """
 
-from .experiments import check  # noqa: F401
+from .checks import check  # noqa: F401

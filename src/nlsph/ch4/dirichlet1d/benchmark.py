@@ -17,7 +17,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from .experiments import EXPERIMENTS
+from .checks import EXPERIMENTS
 
 REPO = Path(__file__).resolve().parents[4]
 

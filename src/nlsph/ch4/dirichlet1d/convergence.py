@@ -15,7 +15,7 @@ import numpy as np
 import xarray as xr
 
 from .kernels import get_kernel
-from .operators import BETA_MAX, METHODS
+from .operators import BETA_MAX
 from .problems import HOMOGENEOUS, INHOMOGENEOUS
 from .solve import ROUTES, solve
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
 
 from .kernels import Kernel
 from .operators import BETA_MAX, assemble, boundary_source, solve_band

@@ -105,80 +105,115 @@ def _solve_one(method, delta, N):
     return D, u, u - u_ex
 
 
-def run(cfg: dict) -> xr.Dataset:
-    """Solve every (method, delta) on grids h = delta/h_ratio and delta/(2 h_ratio).
+SCALARS = ("error", "error_coarse", "discretization_error", "x1_max", "x2_max", "r_max", "theta_max",
+           "truncation_layer", "truncation_bulk", "iterations", "iterations_coarse", "time_s",
+           "time_coarse_s", "assemble_s", "n_unknowns")
+LONG_NAMES = {
+    "error": "max over grid nodes of Ω of |u_delta,h - u| on the finer grid (h = delta/(2 h_ratio))",
+    "error_coarse": "the same on the coarser grid h = delta/h_ratio",
+    "discretization_error": "max |u_h - u_{h/2}| over the nodes of the coarser grid",
+    "r_max": "|x| where the error of the finer grid is largest",
+    "theta_max": "polar angle where the error of the finer grid is largest",
+    "truncation_layer": "max |A_h u - f| over nodes with |x| < 1 + delta (finer grid)",
+    "truncation_bulk": "max |A_h u - f| over the other nodes (finer grid)",
+    "time_s": "wall time of assembly + preconditioner set-up + GMRES, finer grid",
+}
+
+
+def estimate(cfg: dict) -> dict:
+    """Memory (MB) and run time (minutes) of one level (or of a whole config run in one
+    process) for the parse-time guard: about 2 kB per unknown of the finer grid
+    (measured 1.7 GiB for 0.92 M unknowns) and, pessimistically, 40 us per unknown."""
+    deltas = [cfg["delta"]] if "delta" in cfg else cfg.get("deltas", [0.1])
+    fine = [(2 if cfg.get("refine", True) else 1) * 4 * cfg.get("h_ratio", 3) / float(d) for d in deltas]
+    n = [f * f for f in fine]
+    return {"mem_mb": 300 + 2e-3 * max(n), "runtime": 1 + sum(n) * 4e-5 / 60}
+
+
+def levels(cfg: dict) -> dict[str, dict]:
+    """One level per (method, delta), each a job of its own: id -> the level's config.
+
+    A level's config holds only what its solve reads, so adding a delta or a method
+    leaves the other levels' configs (and results) unchanged.
+    """
+    map_delta = cfg.get("map_delta")
+    out = {}
+    for d in cfg["deltas"]:
+        for m in cfg.get("methods", METHODS):
+            lv = {"method": m, "delta": float(d), "h_ratio": cfg["h_ratio"],
+                  "refine": cfg.get("refine", True)}
+            if map_delta is not None and np.isclose(d, map_delta):
+                lv["map_window"] = cfg.get("map_window", 1.5)
+            out[f"{m}-{d:g}"] = lv
+    return out
+
+
+def run_level(lv: dict) -> xr.Dataset:
+    """Solve one (method, delta) on the grids h = delta/h_ratio and delta/(2 h_ratio).
 
     error is measured on the finer grid; discretization_error = max |u_h - u_{h/2}|
     over the common nodes (it estimates the error of the coarser grid, so it bounds
     the finer grid's discretization error when the discretization converges).
     """
+    meth, d = lv["method"], float(lv["delta"])
+    Nc = int(round(4 * lv["h_ratio"] / d))
+    out = dict.fromkeys(SCALARS, np.nan)
+    Dc, uc, ec = _solve_one(meth, d, Nc)
+    out["error_coarse"] = np.abs(ec).max()
+    out["iterations_coarse"] = Dc.info["iterations"]
+    out["time_coarse_s"] = Dc.info["total_s"]
+    D, u, e = Dc, uc, ec
+    if lv.get("refine", True):
+        D, u, e = _solve_one(meth, d, 2 * Nc)
+        fine = np.full(D.N * D.N, np.nan)
+        fine[D.idx] = u
+        fine = fine.reshape(D.N, D.N)[::2, ::2].ravel()[Dc.idx]
+        out["discretization_error"] = np.abs(fine - uc).max()
+    k = np.abs(e).argmax()
+    out["error"] = np.abs(e[k])
+    out["x1_max"], out["x2_max"] = D.x[k]
+    out["r_max"] = D.r[k]
+    out["theta_max"] = np.arctan2(D.x[k, 1], D.x[k, 0])
+    for key in ("truncation_layer", "truncation_bulk", "iterations", "assemble_s", "n_unknowns"):
+        out[key] = D.info[key]
+    out["time_s"] = D.info["total_s"]
+    ds = xr.Dataset({k: ((), float(v)) for k, v in out.items()})
+    ds["peak_rss_gib"] = ((), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20)  # KiB -> GiB
+    if "map_window" in lv:
+        xg = -2.0 + Dc.h * np.arange(Dc.N)
+        sel = np.abs(xg) <= lv["map_window"] + 1e-12
+        full = np.full(Dc.N * Dc.N, np.nan)
+        full[Dc.idx] = ec
+        ds["error_map"] = (("map_x1", "map_x2"),
+                           full.reshape(Dc.N, Dc.N)[np.ix_(sel, sel)].astype(np.float32))
+        ds = ds.assign_coords(map_x1=xg[sel], map_x2=xg[sel])
+    ds.attrs.update(method=meth, delta=d)
+    return ds
+
+
+def merge(cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
+    """The (method, delta) arrays of ``dirichlet_2d.nc`` from the levels, in ``levels(cfg)`` order."""
     methods = list(cfg.get("methods", METHODS))
     deltas = np.asarray(cfg["deltas"], float)
-    ratio = cfg["h_ratio"]
-    refine = cfg.get("refine", True)
-    map_delta = cfg.get("map_delta")
-    window = cfg.get("map_window", 1.5)
-    shp = (len(methods), len(deltas))
-    out = {k: np.full(shp, np.nan) for k in (
-        "error", "error_coarse", "discretization_error", "x1_max", "x2_max", "r_max", "theta_max",
-        "truncation_layer", "truncation_bulk", "iterations", "iterations_coarse", "time_s",
-        "time_coarse_s", "assemble_s", "n_unknowns")}
-    rss = np.full(len(deltas), np.nan)
-    maps = None
-    for j, d in enumerate(deltas):
-        Nc = int(round(4 * ratio / d))
-        for i, meth in enumerate(methods):
-            Dc, uc, ec = _solve_one(meth, d, Nc)
-            out["error_coarse"][i, j] = np.abs(ec).max()
-            out["iterations_coarse"][i, j] = Dc.info["iterations"]
-            out["time_coarse_s"][i, j] = Dc.info["total_s"]
-            D, u, e = Dc, uc, ec
-            if refine:
-                D, u, e = _solve_one(meth, d, 2 * Nc)
-                fine = np.full(D.N * D.N, np.nan)
-                fine[D.idx] = u
-                fine = fine.reshape(D.N, D.N)[::2, ::2].ravel()[Dc.idx]
-                out["discretization_error"][i, j] = np.abs(fine - uc).max()
-            k = np.abs(e).argmax()
-            out["error"][i, j] = np.abs(e[k])
-            out["x1_max"][i, j], out["x2_max"][i, j] = D.x[k]
-            out["r_max"][i, j] = D.r[k]
-            out["theta_max"][i, j] = np.arctan2(D.x[k, 1], D.x[k, 0])
-            for key in ("truncation_layer", "truncation_bulk", "iterations", "assemble_s", "n_unknowns"):
-                out[key][i, j] = D.info[key]
-            out["time_s"][i, j] = D.info["total_s"]
-            if map_delta is not None and np.isclose(d, map_delta):
-                xg = -2.0 + Dc.h * np.arange(Dc.N)
-                sel = np.abs(xg) <= window + 1e-12
-                if maps is None:
-                    maps = np.full((len(methods), sel.sum(), sel.sum()), np.nan, np.float32)
-                    map_x = xg[sel]
-                full = np.full(Dc.N * Dc.N, np.nan)
-                full[Dc.idx] = ec
-                maps[i] = full.reshape(Dc.N, Dc.N)[np.ix_(sel, sel)]
-        rss[j] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # KiB -> GiB
+    by = {(p.attrs["method"], float(p.attrs["delta"])): p for p in parts}
     dims = ("method", "delta")
-    attrs = {
-        "error": "max over grid nodes of Ω of |u_delta,h - u| on the finer grid (h = delta/(2 h_ratio))",
-        "error_coarse": "the same on the coarser grid h = delta/h_ratio",
-        "discretization_error": "max |u_h - u_{h/2}| over the nodes of the coarser grid",
-        "r_max": "|x| where the error of the finer grid is largest",
-        "theta_max": "polar angle where the error of the finer grid is largest",
-        "truncation_layer": "max |A_h u - f| over nodes with |x| < 1 + delta (finer grid)",
-        "truncation_bulk": "max |A_h u - f| over the other nodes (finer grid)",
-        "time_s": "wall time of assembly + AMG set-up + GMRES, finer grid",
-    }
-    ds = xr.Dataset({k: (dims, v, {"long_name": attrs.get(k, k)}) for k, v in out.items()},
-                    coords={"method": methods, "delta": deltas})
-    ds["peak_rss_gib"] = ("delta", rss, {"long_name": "process peak resident memory after this delta"})
+    ds = xr.Dataset(
+        {k: (dims, np.array([[float(by[m, d][k]) for d in deltas] for m in methods]),
+             {"long_name": LONG_NAMES.get(k, k)}) for k in SCALARS},
+        coords={"method": methods, "delta": deltas})
+    rss = np.array([max(float(by[m, d].peak_rss_gib) for m in methods) for d in deltas])
+    ds["peak_rss_gib"] = ("delta", rss, {"long_name": "peak resident memory of the largest job at this delta",
+                                         "units": "GiB"})
     ds["expected_order"] = xr.DataArray([EXPECTED_ORDER[m] for m in methods], dims="method",
                                         coords={"method": methods})
-    if maps is not None:
-        ds["error_map"] = (("method", "map_x1", "map_x2"), maps,
+    map_delta = cfg.get("map_delta")
+    if map_delta is not None:
+        maps = [by[m, float(d)] for m in methods for d in deltas if np.isclose(d, map_delta)]
+        ds["error_map"] = (("method", "map_x1", "map_x2"), np.stack([p.error_map.values for p in maps]),
                            {"long_name": f"u_delta,h - u at delta={map_delta}, h = delta/h_ratio"})
-        ds = ds.assign_coords(map_x1=map_x, map_x2=map_x)
+        ds = ds.assign_coords(map_x1=maps[0].map_x1.values, map_x2=maps[0].map_x2.values)
         ds.attrs["map_delta"] = float(map_delta)
-    ds.attrs["h_ratio"] = ratio
+    ds.attrs["h_ratio"] = cfg["h_ratio"]
     ds.attrs["kernel"] = "w = 8/(pi delta^4) on B_delta (notes item 23)"
     ds.attrs["manufactured_solution"] = mf.__doc__.strip()
     ds.attrs["thesis_reproduces"] = ("§4.2.1: eq. (4.9), (4.10), Proposition 12 (order 2); "
@@ -186,39 +221,6 @@ def run(cfg: dict) -> xr.Dataset:
     return ds
 
 
-# ----------------------------------------------------------------------------- tables
-def table(ds: xr.Dataset):
-    """Table of §4.2.1: our value (two methods), the printed value, their difference."""
-    import pandas as pd
-
-    return pd.DataFrame({
-        "delta": ds.delta.values, "value": ds.value.values, "value_quad": ds.value_quad.values,
-        "method_difference": ds.method_difference.values, "paper_value": ds.paper_value.values,
-        "relative_difference": ds.relative_difference.values,
-        "value_over_delta3": ds.scaled_value.values,
-        "relative_difference_over_delta2": ds.relative_difference.values / ds.delta.values**2,
-        "morris_truncation": ds.morris_truncation.values,
-        "thesis_leading_term": ds.thesis_leading_term.values})
-
-
-def rate_table(ds: xr.Dataset):
-    """Rate table of ||u_delta - u||_inf against delta per method (expected: thesis)."""
-    import pandas as pd
-
-    from nlsph.rates import series_rows
-
-    rows = []
-    for m in ds.method.values:
-        s = ds.sel({"method": m})
-        exp = EXPECTED_ORDER[str(m)]
-        r = series_rows({"method": str(m)}, ds.delta.values, s.error.values, exp,
-                        (exp - 0.3, exp + 0.3), "delta")
-        for k, row in enumerate(r):
-            row.update(discretization_error=float(s.discretization_error[k]),
-                       disc_over_error=float(s.discretization_error[k] / s.error[k]),
-                       r_max=float(s.r_max[k]), theta_max=float(s.theta_max[k]),
-                       truncation_layer=float(s.truncation_layer[k]),
-                       time_s=float(s.time_s[k]))
-        rows += r
-    return pd.DataFrame(rows)
-
+def run(cfg: dict) -> xr.Dataset:
+    """All levels in one process (tests, small configs): ``merge(cfg, [run_level(l) ...])``."""
+    return merge(cfg, [run_level(lv) for lv in levels(cfg).values()])

@@ -9,7 +9,7 @@ from __future__ import annotations
 from .kernels import KERNELS
 from .operators import METHODS, grid_size
 
-EXPERIMENTS = {
+EXPERIMENTS = {  # name -> implementing module (entry points: nlsph.ch4.experiments.<name>)
     "dirichlet_1d": "nlsph.ch4.dirichlet1d.convergence",
     "dirichlet_1d_hypotheses": "nlsph.ch4.dirichlet1d.hypotheses",
     "dirichlet_1d_truncation": "nlsph.ch4.dirichlet1d.truncation",
@@ -37,3 +37,16 @@ def check(name: str, cfg: dict) -> None:
         if any(b % a for a, b in zip(ms, ms[1:])) or sorted(ms) != ms or len(set(ms)) != len(ms):
             raise ValueError(f"m={ms} must increase, each level a multiple of the previous one "
                              "(nested grids for the refinement at fixed delta)")
+
+
+def estimate(cfg: dict) -> dict:
+    """Memory (MB) and run time (minutes) for the parse-time guard: banded systems of
+    n = m/delta nodes and bandwidth ~2m; the hypotheses check forms dense matrices of
+    at most ``dense_max`` nodes."""
+    ms = cfg.get("m", [4])
+    ms = ms if isinstance(ms, list) else [ms]
+    n_m = [(1.0 / float(d)) * m for d in cfg.get("deltas", [0.1]) for m in ms]
+    mem = max((n * (4 * m + 40) * 8 for n, m in zip(n_m, ms * len(cfg.get("deltas", [0.1])))),
+              default=0.0)
+    dense = float(cfg.get("dense_max", 0)) ** 2 * 8 * 4
+    return {"mem_mb": 300 + (mem + dense) / 1e6, "runtime": 1 + sum(n_m) * 1e-5}

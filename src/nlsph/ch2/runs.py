@@ -1,4 +1,4 @@
-"""Chapter-2 experiments (thesis section 2.3): one ``run(cfg)`` for all five.
+"""Chapter-2 particle runs (thesis section 2.3): one ``run(cfg)`` behind all five experiments.
 
 Config block (see ``workflow/schemas/ch2.schema.yaml``)::
 
@@ -18,19 +18,14 @@ import time
 from functools import lru_cache
 
 import numpy as np
-import pandas as pd
 import xarray as xr
 
 from ..io import open_result
-from ..rates import series_rows
 from . import sources
 from .kernels import get_kernel
+from .labels import EQUATIONS, PATHS
 from .schemes import simulate
 
-PATHS = {"4h": lambda h: 4.0 * h, "sqrt_h": math.sqrt, "h2": lambda h: h * h}
-PATH_LABELS = {"4h": r"$\delta = 4h$", "sqrt_h": r"$\delta = \sqrt{h}$", "h2": r"$\delta = h^2$"}
-EQUATIONS = {("I", 1): "(2.10)", ("I", 2): "(2.12)", ("II", 1): "(2.21)", ("II", 2): "(2.23)"}
-ORDER_WINDOW = (0.8, 1.2)   # least-squares order accepted as "first order"
 MODEL_KERNELS = {"I": ("singular", "bspline_onesided"), "II": ("bspline",)}
 
 
@@ -63,6 +58,23 @@ def check(name: str, cfg: dict) -> None:
         raise ValueError(f"delta={cfg['delta']} must be smaller than pi (half the period)")
     if name == "model_comparison" and model != "I":
         raise ValueError("model_comparison computes Model I and reuses model2_ac for Model II")
+
+
+def estimate(cfg: dict) -> dict:
+    """Memory (MB) and run time (minutes) of one chapter-2 job, for the parse-time guard.
+
+    Per run: steps = T/(c_dt h), neighbours ~ 2 delta/h + 2, a few arrays of N
+    neighbour weights; about 20 ns per particle-neighbour interaction (pessimistic)."""
+    T, c_dt = cfg.get("T", 1.0), cfg["c_dt"]
+    mem, seconds = 0.0, 0.0
+    for N in cfg["N"]:
+        h = 2 * math.pi / N
+        deltas = [cfg["delta"]] if "delta" in cfg else [PATHS[p](h) for p in cfg["paths"]]
+        for d in deltas:
+            nb = 2 * d / h + 2
+            mem = max(mem, 8.0 * N * (nb + 40))
+            seconds += len(cfg["schemes"]) * n_steps(h, c_dt, T) * N * nb * 20e-9
+    return {"mem_mb": 300 + mem / 1e6, "runtime": 1 + seconds / 60}
 
 
 @lru_cache(maxsize=None)
@@ -178,37 +190,3 @@ def _reuse_or_rerun(cfg: dict, other: xr.Dataset):
         return other, "reused results/ch2/model2_ac.nc (same N, paths, schemes, c_dt, T)"
     ds2 = _model_dataset({**cfg, "model": "II", "kernel": "bspline"}, "II", "bspline")
     return ds2, "recomputed: model2_ac config differs from model_comparison"
-
-
-def rate_table(ds: xr.Dataset) -> pd.DataFrame:
-    """Observed and least-squares orders against h (fixed) or max(h, delta) (AC paths)."""
-    rows = []
-    models = ds.model.values if "model" in ds.dims else [None]
-    paths = ds.path.values if "path" in ds.dims else [None]
-    for m in models:
-        for p in paths:
-            for s in ds.scheme.values:
-                sel = {k: v for k, v in (("model", m), ("path", p), ("scheme", s)) if v is not None}
-                e = ds.error.sel(sel).values
-                if p is None:
-                    x, xname = ds.h.values, "h"
-                else:
-                    d = ds.delta.sel(path=p).values
-                    x, xname = np.maximum(ds.h.values, d), "max(h, delta)"
-                series = {"model": m, "path": p, "scheme": int(s)}
-                series = {k: v for k, v in series.items() if v is not None}
-                for r in series_rows(series, x, e, 1.0, ORDER_WINDOW, xname):
-                    r["N"] = int(ds.N.values[r["level"]])
-                    rows.append(r)
-    return pd.DataFrame(rows)
-
-
-def accuracy_table(ds: xr.Dataset) -> pd.DataFrame:
-    """Figure 2.5's claim, computed: per path, scheme and N, error of Model I and II and
-    whether Model II is the more accurate one."""
-    e = ds.error
-    df = xr.Dataset({"error_model_I": e.sel(model="I", drop=True),
-                     "error_model_II": e.sel(model="II", drop=True)}).to_dataframe().reset_index()
-    df["ratio_I_over_II"] = df.error_model_I / df.error_model_II
-    df["model_II_more_accurate"] = df.error_model_II < df.error_model_I
-    return df

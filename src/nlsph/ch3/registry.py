@@ -1,0 +1,42 @@
+"""Chapter 3 wiring: experiments (config block ``ch3``), their tables and figures."""
+
+from nlsph.registry import Chapter, Experiment, Figure, Summary, Table
+
+T = "nlsph.ch3.tables:"
+F = "nlsph.ch3.figures:"
+
+
+def _exp(name, title, figures=()):
+    return Experiment(name, tables=(Table(name, T + name, title),), figures=figures)
+
+
+CHAPTERS = [Chapter(
+    block="ch3", package="nlsph.ch3.experiments", results="ch3", schema="ch3.schema.yaml",
+    title="Chapter 3: half-disk nonlocal gradients in Fourier space",
+    experiments=(
+        _exp("symbol_bounds", "Theorem 7: bounds of |lambda| (half disk, full disk, G*)", (
+            Figure("fig3_symbol_bounds", F + "fig3_symbol_bounds",
+                   "Theorem 7: |lambda|/|xi| of the half-disk, full-disk and G* symbols against |xi| delta."),
+            Figure("fig3_symbol_map", F + "fig3_symbol_map",
+                   "Half-disk symbol over the Fourier lattice (real and imaginary parts)."))),
+        _exp("stokes_steady", "Proposition 1: steady nonlocal Stokes, errors against delta", (
+            Figure("fig3_stokes", F + "fig3_stokes",
+                   "Propositions 1-3: nonlocal Stokes, steady and unsteady; errors against delta, "
+                   "expected order 1 (order 2 when xi || n).",
+                   inputs=("stokes_steady", "stokes_unsteady")),)),
+        _exp("stokes_unsteady", "Propositions 2-3: unsteady Stokes, L2(0,T;L2) error"),
+        _exp("helmholtz", "Theorem 8: nonlocal Helmholtz decomposition"),
+        _exp("navier_steady", "Proposition 4: steady nonlocal Navier, L2 and energy errors", (
+            Figure("fig3_navier", F + "fig3_navier",
+                   "Propositions 4-6: nonlocal Navier, steady and dynamic; errors against delta, "
+                   "expected order 1 (order 2 for lame_lambda = -mu).",
+                   inputs=("navier_steady", "navier_dynamic")),)),
+        _exp("navier_dynamic", "Propositions 5-6: dynamic Navier against the local wave solution"),
+        _exp("lemma15_kernel", "Lemmas 15-16: rho kernels and the bond-based energy identity", (
+            Figure("fig3_rho", F + "fig3_rho", "Lemma 15: the kernels rho and their symbols."),)),
+        _exp("spectral_modes", "Fourier discretisation: error against N and the joint path", (
+            Figure("fig3_spectral", F + "fig3_spectral",
+                   "Fourier discretisation: error against N at fixed delta and on the joint path."),)),
+    ),
+    summaries=(Summary("benchmark_ch3", "nlsph.ch3.benchmark:benchmark_table", "results/benchmarks/ch3.csv"),),
+)]

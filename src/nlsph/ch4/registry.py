@@ -1,0 +1,58 @@
+"""Chapter 4 wiring: the 1D (block ``ch4_1d``) and 2D (block ``ch4_2d``) experiments."""
+
+from nlsph.registry import Chapter, Experiment, Figure, Summary, Table
+
+T1 = "nlsph.ch4.dirichlet1d.tables:"
+F1 = "nlsph.ch4.dirichlet1d.figures:"
+T2 = "nlsph.ch4.dirichlet2d.tables:"
+F2 = "nlsph.ch4.dirichlet2d.figures:"
+
+CHAPTERS = [
+    Chapter(
+        block="ch4_1d", package="nlsph.ch4.experiments", results="ch4", schema="ch4_1d.schema.yaml",
+        title="Chapter 4 in 1D: nonlocal Dirichlet conditions (sections 4.1-4.2)",
+        experiments=(
+            Experiment("dirichlet_1d",
+                       tables=(Table("dirichlet_1d", T1 + "rate_table",
+                                     "Chapter 4, 1D: ||u_delta - u||_inf against delta (Props 9-11), "
+                                     "discretization errors"),),
+                       figures=(Figure("fig4_error", F1 + "fig4_error",
+                                       "Props 9-11: ||u_delta - u||_inf against delta; proposed order 2, "
+                                       "constant extension order 1, Morris order 2 (capped: 1)."),
+                                Figure("fig4_profile", F1 + "fig4_profile",
+                                       "Boundary-layer profiles of u_delta - u near x = 0 and x = 1."))),
+            Experiment("dirichlet_1d_hypotheses",
+                       tables=(Table("dirichlet_1d_hypotheses", T1 + "hypotheses_table",
+                                     "Chapter 4, 1D: (A2), (A3), (A2s), comparison principle, Prop 8 on "
+                                     "the discrete operators"),),
+                       figures=(Figure("fig4_stability", F1 + "fig4_stability",
+                                       "Prop 8: the norm of the inverse operators against delta."),)),
+            Experiment("dirichlet_1d_truncation",
+                       tables=(Table("dirichlet_1d_truncation", T1 + "truncation_table",
+                                     "Chapter 4, 1D: truncation error (Lemma 20), bulk and layer"),),
+                       figures=(Figure("fig4_truncation", F1 + "fig4_truncation",
+                                       "Lemma 20: truncation error in the bulk and in the boundary layer."),)),
+        ),
+    ),
+    Chapter(
+        block="ch4_2d", package="nlsph.ch4.experiments", results="ch4", schema="ch4_2d.schema.yaml",
+        title="Chapter 4 in 2D: the circular hole of section 4.2.1",
+        experiments=(
+            Experiment("dirichlet_2d_table",
+                       tables=(Table("dirichlet_2d_table", T2 + "table",
+                                     "§4.2.1 bracket: eps |B ∩ U| (two methods) against the printed values"),),
+                       figures=(Figure("fig4_2d_table", F2 + "fig4_2d_table",
+                                       "§4.2.1: the truncation-error bracket against delta, ours and printed."),)),
+            Experiment("dirichlet_2d",
+                       tables=(Table("dirichlet_2d", T2 + "rate_table",
+                                     "§4.2.1: max error against delta (expected: thesis Prop. 12 and §4.2.1)"),),
+                       figures=(Figure("fig4_2d_error", F2 + "fig4_2d_error",
+                                       "§4.2.1: ||u_delta - u||_inf against delta for proposed (order 2), "
+                                       "Morris and constant extension."),
+                                Figure("fig4_2d_maps", F2 + "fig4_2d_maps",
+                                       "§4.2.1: maps of u_delta,h - u around the hole."))),
+        ),
+        summaries=(Summary("benchmark_ch4_2d", "nlsph.ch4.dirichlet2d.benchmark:write_benchmark",
+                           "results/benchmarks/ch4_2d.csv", inputs=("dirichlet_2d",)),),
+    ),
+]

@@ -1,0 +1,102 @@
+"""Content-based freshness: a job is up to date when its outputs are what its code and
+config produce, whatever the files' modification times say.
+
+Snakemake decides by modification times (and by metadata in ``.snakemake/``, which a
+fresh clone does not have); git sets modification times in checkout order.  So at
+parse time :func:`reconcile` compares, for each job, the stamp it expects (a hash of
+its config, code hash and producers' stamps) with the stamp file the job wrote when
+it ran (``results/stamps/<rule>[/<level>].json``: the stamp and the SHA-256 of each
+output):
+
+* they agree and every output's content matches: the outputs are set newer than all
+  inputs, so Snakemake plans nothing for the job;
+* otherwise (a changed config or code, a missing, truncated or foreign output, a job
+  killed before its stamp): the outputs are dated to the epoch, older than any input,
+  so Snakemake reruns the job and whatever reads its outputs.
+
+Only modification times change; contents are never touched.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+
+
+def sha256(path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def write_stamp(stamp_file, stamp: str, outputs) -> None:
+    """Record ``stamp`` and the outputs' SHA-256 (atomically, after the outputs)."""
+    body = {"stamp": stamp, "outputs": {o: sha256(o) for o in outputs}}
+    path = Path(stamp_file)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    with os.fdopen(fd, "w") as fh:
+        json.dump(body, fh, indent=1, sort_keys=True)
+        fh.write("\n")
+    os.chmod(tmp, 0o666 & ~_umask())
+    os.replace(tmp, path)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def is_fresh(job) -> bool:
+    """Whether ``job``'s stamp file records its expected stamp and its outputs' contents."""
+    try:
+        rec = json.loads(Path(job.stamp_file).read_text())
+    except (OSError, ValueError):
+        return False
+    if rec.get("stamp") != job.stamp:
+        return False
+    recorded = rec.get("outputs", {})
+    for out in job.outputs.values():
+        if out not in recorded or not os.path.isfile(out) or sha256(out) != recorded[out]:
+            return False
+    return True
+
+
+def reconcile(jobs) -> dict[str, list[str]]:
+    """Date each job's outputs by its freshness (see the module docstring).
+
+    Returns {"fresh": [rules], "stale": [rules]} (level jobs as ``rule[level]``).
+    """
+    now = time.time()
+    report = {"fresh": [], "stale": []}
+    for depth, job in enumerate(jobs):               # producers come first
+        files = [*job.outputs.values(), job.stamp_file]
+        name = job.rule + (f"[{job.level}]" if job.level else "")
+        if is_fresh(job):
+            t = now + 1e-3 * depth                   # newer than every input and producer
+            for f in files:
+                os.utime(f, (t, t))
+            report["fresh"].append(name)
+        else:
+            for f in files:
+                if os.path.exists(f):
+                    os.utime(f, (1, 1))   # 1 s, not 0: Snakemake skips its check for mtime 0
+            report["stale"].append(name)
+    return report
+
+
+def remove_stale_tmp(*roots) -> list[str]:
+    """Delete ``*.tmp`` files left by writes that were killed (atomic writes use them)."""
+    removed = []
+    for root in roots:
+        for p in Path(root).rglob("*.tmp"):
+            p.unlink(missing_ok=True)
+            removed.append(str(p))
+    return removed

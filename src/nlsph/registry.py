@@ -1,0 +1,237 @@
+"""The pipeline's registry: experiments, tables and figures of every chapter, and the jobs.
+
+Each chapter lists what it has in ``nlsph.<chapter>.registry`` (``CHAPTERS``: one
+:class:`Chapter` per config block).  An experiment ``name`` is the module
+``<package>.<name>`` exposing ``run(cfg) -> xarray.Dataset`` and ``check(name, cfg)``;
+optionally ``levels(cfg) -> {level: level_cfg}``, ``run_level(level_cfg)`` and
+``merge(cfg, datasets)`` for one job per level, and ``estimate(cfg) -> {"mem_mb",
+"runtime"}`` for the resource guard.  :func:`plan` turns the registry and a config
+into concrete :class:`Job` objects; ``workflow/rules/common.smk`` turns those into
+rules.  Names are stable: config key = module = rule = ``results/<dir>/<name>.nc``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import json
+from dataclasses import dataclass, field
+
+from .codehash import SRC, closure, code_hash
+from .jobs import WRITERS, resolve  # noqa: F401  (resolve: one spelling for callers)
+
+CHAPTER_REGISTRIES = ("nlsph.ch2.registry", "nlsph.ch3.registry", "nlsph.ch4.registry")
+STYLE = SRC / "nlsph.mplstyle"
+RUNNER = "nlsph.jobs"            # every job runs through it; its code is part of every hash
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table ``results/tables/<name>.{csv,md}`` = ``function(*datasets)`` (a DataFrame)."""
+
+    name: str
+    function: str                  # "module:function"
+    title: str
+    inputs: tuple = ()             # experiments read; () = the owning experiment
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A figure ``figures/<name>.{pdf,png}`` = ``function(*datasets)`` (a matplotlib Figure)."""
+
+    name: str
+    function: str
+    caption: str
+    inputs: tuple = ()
+
+
+@dataclass(frozen=True)
+class Summary:
+    """A file written by ``function(input_paths, output_path)`` from several results."""
+
+    name: str
+    function: str
+    output: str
+    inputs: tuple = ()             # () = every experiment of the block
+
+
+@dataclass(frozen=True)
+class Experiment:
+    name: str
+    tables: tuple = ()
+    figures: tuple = ()
+    inputs: tuple = ()             # experiments whose results run() reads
+    threads: int = 1
+
+
+@dataclass(frozen=True)
+class Chapter:
+    """One config block: its experiments package, results folder and schema."""
+
+    block: str
+    package: str
+    results: str
+    schema: str
+    title: str
+    experiments: tuple
+    summaries: tuple = ()
+
+
+@dataclass
+class Job:
+    rule: str
+    role: str
+    block: str
+    outputs: dict
+    inputs: list
+    log: str
+    benchmark: str
+    spec: dict
+    sources: list = field(default_factory=list)
+    level: str | None = None
+    threads: int = 1
+    resources: dict = field(default_factory=dict)
+    stamp: str = ""
+
+    @property
+    def stamp_file(self) -> str:
+        tail = f"{self.rule}/{self.level}" if self.level else self.rule
+        return f"results/stamps/{tail}.json"
+
+
+def chapters() -> dict[str, Chapter]:
+    """Config block -> Chapter, in pipeline order."""
+    out = {}
+    for name in CHAPTER_REGISTRIES:
+        for ch in importlib.import_module(name).CHAPTERS:
+            out[ch.block] = ch
+    return out
+
+
+def experiment_module(chapter: Chapter, name: str):
+    return importlib.import_module(f"{chapter.package}.{name}")
+
+
+def _split(function: str):
+    mod, _, fn = function.partition(":")
+    return mod, fn
+
+
+def _hash_for(role: str, modules) -> tuple[str, list[str]]:
+    mods = [RUNNER, *WRITERS[role], *modules]
+    extra = [STYLE] if role == "figure" else []
+    files = [str(p) for p in closure(mods)] + [str(e) for e in extra]
+    return code_hash(mods, extra), files
+
+
+def plan(config: dict) -> list[Job]:
+    """Every job of ``config`` (validated beforehand), in dependency order."""
+    chs = chapters()
+    located = {}                   # experiment -> (chapter, result path)
+    for block, ch in chs.items():
+        for e in ch.experiments:
+            if e.name in config.get(block, {}):
+                located[e.name] = (ch, f"results/{ch.results}/{e.name}.nc")
+    jobs: list[Job] = []
+    for block, ch in chs.items():
+        cfg_block = config.get(block, {})
+        for e in ch.experiments:
+            if e.name not in cfg_block:
+                continue
+            cfg = cfg_block[e.name]
+            mod = experiment_module(ch, e.name)
+            modname = mod.__name__
+            result = located[e.name][1]
+            inputs = [located[i][1] for i in e.inputs if i in located]
+            if hasattr(mod, "levels"):
+                code, src = _hash_for("level", [modname])
+                parts = []
+                for lid, lcfg in mod.levels(cfg).items():
+                    out = f"results/{ch.results}/levels/{e.name}/{lid}.nc"
+                    parts.append(out)
+                    jobs.append(Job(
+                        rule=f"{e.name}_level", role="level", block=block, level=lid,
+                        outputs={"nc": out}, inputs=[], sources=src, threads=e.threads,
+                        log=f"results/logs/{e.name}/{lid}.log",
+                        benchmark=f"results/benchmarks/{e.name}/{lid}.tsv",
+                        resources=estimate(mod, lcfg),
+                        spec={"role": "level", "module": modname, "experiment": e.name,
+                              "level": lid, "cfg": lcfg, "code": code}))
+                code, src = _hash_for("merge", [modname])
+                jobs.append(Job(
+                    rule=e.name, role="merge", block=block, outputs={"nc": result},
+                    inputs=parts, sources=src, log=f"results/logs/{e.name}.log",
+                    benchmark=f"results/benchmarks/{e.name}.tsv", resources={},
+                    spec={"role": "merge", "module": modname, "experiment": e.name,
+                          "cfg": cfg, "code": code}))
+            else:
+                code, src = _hash_for("run", [modname])
+                jobs.append(Job(
+                    rule=e.name, role="run", block=block, outputs={"nc": result},
+                    inputs=inputs, sources=src, threads=e.threads,
+                    log=f"results/logs/{e.name}.log",
+                    benchmark=f"results/benchmarks/{e.name}.tsv",
+                    resources=estimate(mod, cfg),
+                    spec={"role": "run", "module": modname, "experiment": e.name,
+                          "cfg": cfg, "code": code}))
+        for e in ch.experiments:
+            if e.name not in cfg_block:
+                continue
+            for t in e.tables:
+                ins = t.inputs or (e.name,)
+                if all(i in located for i in ins):
+                    code, src = _hash_for("table", [_split(t.function)[0]])
+                    outs = {"csv": f"results/tables/{t.name}.csv", "md": f"results/tables/{t.name}.md"}
+                    jobs.append(Job(
+                        rule=f"table_{t.name}", role="table", block=block, outputs=outs,
+                        inputs=[located[i][1] for i in ins], sources=src,
+                        log=f"results/logs/table_{t.name}.log",
+                        benchmark=f"results/benchmarks/table_{t.name}.tsv",
+                        spec={"role": "table", "function": t.function, "title": t.title,
+                              "code": code}))
+            for f in e.figures:
+                ins = f.inputs or (e.name,)
+                if all(i in located for i in ins):
+                    code, src = _hash_for("figure", [_split(f.function)[0]])
+                    outs = {"pdf": f"figures/{f.name}.pdf", "png": f"figures/{f.name}.png"}
+                    jobs.append(Job(
+                        rule=f.name, role="figure", block=block, outputs=outs,
+                        inputs=[located[i][1] for i in ins], sources=src,
+                        log=f"results/logs/{f.name}.log",
+                        benchmark=f"results/benchmarks/{f.name}.tsv",
+                        spec={"role": "figure", "function": f.function, "caption": f.caption,
+                              "code": code}))
+        for s in ch.summaries:
+            ins = [located[i][1] for i in (s.inputs or [e.name for e in ch.experiments])
+                   if i in located]
+            if ins:
+                code, src = _hash_for("summary", [_split(s.function)[0]])
+                jobs.append(Job(
+                    rule=s.name, role="summary", block=block, outputs={"out": s.output},
+                    inputs=ins, sources=src, log=f"results/logs/{s.name}.log",
+                    benchmark=f"results/benchmarks/{s.name}.tsv",
+                    spec={"role": "summary", "function": s.function, "code": code}))
+    return jobs
+
+
+def estimate(mod, cfg: dict) -> dict:
+    """``mod.estimate(cfg)`` (memory in MB, run time in minutes) or small defaults."""
+    est = {"mem_mb": 1000, "runtime": 10}
+    if hasattr(mod, "estimate"):
+        est.update(mod.estimate(cfg))
+    return {k: int(max(1, round(v))) for k, v in est.items()}
+
+
+def assign_stamps(jobs: list[Job]) -> None:
+    """Job stamp = hash of its spec (config, code hash, paths) and of its producers' stamps."""
+    producer = {}
+    for job in jobs:
+        for out in job.outputs.values():
+            producer[out] = job
+    for job in jobs:                                     # plan() yields producers first
+        upstream = [producer[p].stamp for p in job.inputs if p in producer]
+        body = {"rule": job.rule, "level": job.level, "spec": job.spec, "outputs": job.outputs,
+                "inputs": job.inputs, "upstream": upstream}
+        job.stamp = hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()[:20]
+        job.spec = {**job.spec, "inputs": job.inputs, "outputs": job.outputs,
+                    "stamp": job.stamp, "stamp_file": job.stamp_file, "rule": job.rule}
