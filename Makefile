@@ -1,30 +1,45 @@
-# Two commands on a fresh machine: `make figures` and `make test`.
+# Two commands on a fresh machine: `make figures` and `make test`.  `make help` lists all.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= 2
+# the whole configuration of a run: `make figures CONFIG=my.yaml` (no fallback to config.yaml)
 CONFIG ?= config/config.yaml
 
-.PHONY: env figures quick test benchmark clean-results
+.PHONY: help env figures quick test test-slow lint benchmark clean
 
-env: $(STAMP)
+help:  ## this list
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 16
+
+env: $(STAMP)  ## create .venv from pyproject.toml (pinned versions)
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e .
+	$(BIN)/python -m pip install --quiet -e ".[dev]"
 	touch $(STAMP)
 
-figures: $(STAMP)
+figures: $(STAMP)  ## bring results/ and figures/ up to date for CONFIG (default: the paper sizes)
 	$(BIN)/snakemake -j$(CORES) --configfile $(CONFIG)
 
-quick: $(STAMP)
+quick: $(STAMP)  ## the quick config into build/quick (seconds; what the tests run)
 	$(BIN)/snakemake -j$(CORES) --configfile config/quick.yaml --directory build/quick
 
-test: $(STAMP)
+test: $(STAMP)  ## the test suite (fast tier and the quick DAG end to end)
 	$(BIN)/python -m pytest
 
-benchmark: $(STAMP)
+test-slow: $(STAMP)  ## the slow tier of the test suite
+	$(BIN)/python -m pytest -m slow
+
+lint: $(STAMP)  ## ruff, snakefmt --check and snakemake --lint
+	$(BIN)/ruff check src tests workflow/scripts
+	$(BIN)/snakefmt --check Snakefile workflow/rules
+	$(BIN)/python workflow/scripts/lint.py
+
+benchmark: $(STAMP)  ## wall time of each chapter from scratch (results/benchmarks/wall_time.csv)
 	$(BIN)/python workflow/scripts/benchmark.py
 	$(BIN)/python -m nlsph.ch4.dirichlet1d.benchmark
+
+clean:  ## remove build/ (quick runs, benchmarks) and Snakemake's .snakemake/ state; results/ stays
+	rm -rf build .snakemake

@@ -1,14 +1,19 @@
-"""Config validation through Snakemake, an end-to-end quick run, and selective reruns."""
+"""The workflow layer: configuration that cannot surprise, the quick DAG end to end in an
+isolated copy, exact rerun sets after edits, one job per level, corrupt inputs, and a
+fresh clone of the repository that is up to date."""
 
+import os
 import shutil
 import subprocess
 
+import numpy as np
 import pytest
 import xarray as xr
 import yaml
 
 from conftest import REPO, load_config, planned_jobs, snakemake
-from nlsph.config import ConfigError, validate_chapter
+from nlsph.config import ConfigError, validate_chapter, validate_config
+from nlsph.registry import chapters
 
 SCHEMA = REPO / "workflow" / "schemas" / "ch2.schema.yaml"
 
@@ -33,64 +38,210 @@ def test_allow_unstable_admits_large_steps():
     validate_chapter(cfg, "ch2", SCHEMA, "nlsph.ch2.experiments")
 
 
+@pytest.mark.parametrize("edit,message", [
+    (lambda c: c.update(chp3=c.pop("ch3")), r"unknown top-level key\(s\) \['chp3'\]"),
+    (lambda c: c["ch3"]["stokes_steady"].update(delta=[0.1, float("nan")]),
+     r"config key ch3.stokes_steady.delta\[1\]: NaN and infinity are not accepted \(rule stokes_steady\)"),
+    (lambda c: c["ch4_2d"]["dirichlet_2d"].update(h_ratio=float("inf")),
+     r"config key ch4_2d.dirichlet_2d.h_ratio: NaN and infinity"),
+    (lambda c: c.clear(), r"no chapter block"),
+])
+def test_whole_config_rejected_before_any_job(edit, message):
+    cfg = load_config()
+    edit(cfg)
+    with pytest.raises(ConfigError, match=message):
+        validate_config(cfg, chapters(), REPO / "workflow" / "schemas")
+
+
+def write(tmp_path, cfg, name="cfg.yaml"):
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(cfg))
+    return path
+
+
 def test_snakemake_stops_before_any_job(tmp_path):
     cfg = load_config()
     cfg["ch2"]["model2_ac"]["c_dt"] = 0.5
-    bad = tmp_path / "bad.yaml"
-    bad.write_text(yaml.safe_dump(cfg))
-    out = snakemake("-n", "--configfile", bad, "--directory", tmp_path, check=False)
+    out = snakemake("-n", "--configfile", write(tmp_path, cfg), "--directory", tmp_path, check=False)
+    text = out.stdout + out.stderr
     assert out.returncode != 0
-    assert "config key ch2.model2_ac: c_dt=0.5 exceeds the CFL bound" in out.stdout + out.stderr
-    assert "(rule model2_ac)" in out.stdout + out.stderr
+    assert "config key ch2.model2_ac: c_dt=0.5 exceeds the CFL bound" in text and "(rule model2_ac)" in text
     assert not (tmp_path / "results").exists()
+
+
+def test_size_guard_names_key_and_can_be_overridden(tmp_path):
+    cfg = {"ch2": {"model2_fixed": {**load_config()["ch2"]["model2_fixed"], "N": [80, 1_000_000_000]}}}
+    out = snakemake("-n", "--configfile", write(tmp_path, cfg), "--directory", tmp_path, check=False)
+    text = out.stdout + out.stderr
+    assert out.returncode != 0
+    assert "config key ch2.model2_fixed: estimated memory" in text and "limits.max_mem_gib" in text
+    assert "(rule model2_fixed)" in text
+    cfg["limits"] = {"max_mem_gib": 1e9, "max_runtime_min": 1e18}   # explicit override: planned
+    out = snakemake("-n", "--configfile", write(tmp_path, cfg), "--directory", tmp_path)
+    assert planned_jobs(out.stdout)["model2_fixed"] == 1
+
+
+def test_configfile_is_the_whole_configuration(tmp_path):
+    """A file with one chapter runs that chapter only: nothing falls back to config.yaml."""
+    cfg = {"ch3": {"stokes_steady": load_config()["ch3"]["stokes_steady"]}}
+    out = snakemake("-n", "--configfile", write(tmp_path, cfg), "--directory", tmp_path)
+    assert set(planned_jobs(out.stdout)) == {"stokes_steady", "table_stokes_steady", "benchmark_ch3", "all"}
+
+
+# ----------------------------------------------------------------------------- end to end
+def _git(root, *args):
+    return subprocess.run(["git", *args], cwd=root, check=True, capture_output=True, text=True).stdout
 
 
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory):
-    """The quick config end to end, in a copy of the workflow so sources can be edited."""
+    """The quick config end to end in a copy of the workflow that runs its own sources."""
     root = tmp_path_factory.mktemp("pipeline")
-    for part in ("Snakefile", "workflow", "config", "src"):
+    for part in ("Snakefile", "workflow", "config", "src", "profiles", "pyproject.toml"):
         src = REPO / part
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, root / part)
-    subprocess.run(["git", "init", "-q"], cwd=root, check=True)
-    snakemake("-j2", "--configfile", root / "config/quick.yaml", cwd=root,
-              snakefile=root / "Snakefile")
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, root / part,
+                                                            **({"ignore": shutil.ignore_patterns("__pycache__")}
+                                                               if src.is_dir() else {}))
+    _git(root, "init", "-q")
+    _git(root, "add", "-A")
+    _git(root, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "copy")
+    snakemake("-j2", "--configfile", root / "config/quick.yaml", cwd=root, snakefile=root / "Snakefile")
     return root
 
 
 def test_end_to_end_quick(quick_run):
-    for fig in range(1, 6):
-        assert (quick_run / f"figures/fig2_{fig}.pdf").stat().st_size > 0
-        assert (quick_run / f"figures/fig2_{fig}.png").stat().st_size > 0
-    ds = xr.open_dataset(quick_run / "results/ch2/model_comparison.nc")
-    assert ds.error.dims == ("model", "path", "scheme", "N")
-    assert list(ds.model.values) == ["I", "II"] and "reused" in ds.attrs["model_II_from"]
-    for key in ("git_commit", "git_dirty", "config_json", "package_versions", "wall_time_s",
-                "created", "thesis_reproduces"):
-        assert key in ds.attrs
-    assert not list(quick_run.glob("results/**/*.tmp"))
-    table = (quick_run / "results/tables/model2_fixed.csv").read_text()
-    assert "lsq_order" in table and "expected_order" in table
+    root = quick_run
+    commit = _git(root, "rev-parse", "HEAD").strip()
+    for ch in chapters().values():
+        for e in ch.experiments:
+            ds = xr.open_dataset(root / f"results/{ch.results}/{e.name}.nc")
+            assert ds.attrs["git_commit"] == commit, e.name     # the copy's code ran, not the install
+            assert ds.attrs["code_hash"] and ds.attrs["job_stamp"]
+            for key in ("config_json", "package_versions", "wall_time_s", "thesis_reproduces"):
+                assert key in ds.attrs, (e.name, key)
+            for f in e.figures:
+                assert (root / f"figures/{f.name}.png").stat().st_size > 0
+            for t in e.tables:
+                assert "|" in (root / f"results/tables/{t.name}.md").read_text()
+    assert not list(root.glob("results/**/*.tmp"))
+    mode = (root / "results/ch3/stokes_steady.nc").stat().st_mode & 0o777
+    assert mode == 0o666 & ~_umask(), oct(mode)                   # the user's umask, not mkstemp's 0600
 
 
-def test_selective_reruns(quick_run):
-    quick = quick_run / "config/quick.yaml"
-    dry = lambda: planned_jobs(snakemake("-n", "--configfile", quick, cwd=quick_run,
-                                         snakefile=quick_run / "Snakefile").stdout)
-    assert dry() == {}
-    # one experiment's parameters: that experiment and what reads it
-    cfg = yaml.safe_load(quick.read_text())
+def _umask():
+    m = os.umask(0)
+    os.umask(m)
+    return m
+
+
+@pytest.mark.parametrize("module,name,variable", [
+    ("nlsph.ch2.experiments.model2_fixed", "model2_fixed", "error"),
+    ("nlsph.ch3.experiments.stokes_steady", "stokes_steady", "error"),
+    ("nlsph.ch4.experiments.dirichlet_1d_truncation", "dirichlet_1d_truncation", None),
+    ("nlsph.ch4.experiments.dirichlet_2d_table", "dirichlet_2d_table", "value"),
+])
+def test_pipeline_numbers_equal_a_direct_run(quick_run, module, name, variable):
+    import importlib
+
+    block = next(b for b, ch in chapters().items() if name in {e.name for e in ch.experiments})
+    ds = xr.open_dataset(quick_run / f"results/{chapters()[block].results}/{name}.nc")
+    direct = importlib.import_module(module).run(load_config()[block][name])
+    names = [variable] if variable else [v for v in direct.data_vars if "error" in v or "trunc" in v][:3]
+    assert names
+    for v in names:
+        np.testing.assert_array_equal(ds[v].values, direct[v].values, err_msg=v)
+
+
+def dry(root, cfg_path=None):
+    cfg_path = cfg_path or root / "config/quick.yaml"
+    return planned_jobs(snakemake("-n", "--configfile", cfg_path, cwd=root, snakefile=root / "Snakefile").stdout)
+
+
+def edited(path, text="\n# edited\n"):
+    """Context: append ``text`` to ``path``, restore on exit."""
+    class _Edit:
+        def __enter__(self):
+            self.old = path.read_text()
+            path.write_text(self.old + text)
+
+        def __exit__(self, *exc):
+            path.write_text(self.old)
+    return _Edit()
+
+
+def test_up_to_date_after_a_run(quick_run):
+    assert dry(quick_run) == {}
+
+
+@pytest.mark.parametrize("module,expected", [
+    # a figure-only module: its figures, no experiment
+    ("ch2/figures.py", {"fig2_1", "fig2_2", "fig2_3", "fig2_4", "fig2_5"}),
+    ("ch4/dirichlet1d/figures.py", {"fig4_error", "fig4_profile", "fig4_stability", "fig4_truncation"}),
+    # one chapter-3 experiment: it, its table, its figure, the chapter summary; not navier_dynamic
+    ("ch3/experiments/navier_steady.py", {"navier_steady", "table_navier_steady", "fig3_navier",
+                                          "benchmark_ch3"}),
+    # a table module shared by the chapter-3 tables
+    ("ch3/tables.py", {f"table_{n}" for n in ("symbol_bounds", "stokes_steady", "stokes_unsteady", "helmholtz",
+                                              "navier_steady", "navier_dynamic", "lemma15_kernel",
+                                              "spectral_modes")}),
+])
+def test_edit_reruns_exactly_the_jobs_that_import_it(quick_run, module, expected):
+    with edited(quick_run / "src/nlsph" / module):
+        assert set(dry(quick_run)) == expected | {"all"}
+    assert dry(quick_run) == {}
+
+
+def test_shared_numerics_module_reruns_its_experiments(quick_run):
+    with edited(quick_run / "src/nlsph/ch2/schemes.py"):
+        planned = set(dry(quick_run))
+    ch2 = {"model1_fixed", "model1_ac", "model2_fixed", "model2_ac", "model_comparison"}
+    assert ch2 <= planned
+    assert not planned & {"stokes_steady", "dirichlet_1d", "dirichlet_2d_level"}
+
+
+def test_one_config_block_reruns_that_experiment(quick_run, tmp_path):
+    cfg = load_config()
     cfg["ch2"]["model2_fixed"]["N"] = [80, 160, 321]
-    quick.write_text(yaml.safe_dump(cfg))
-    assert set(dry()) == {"model2_fixed", "table_model2_fixed", "fig2_3", "benchmark_ch2", "all"}
-    cfg["ch2"]["model2_fixed"]["N"] = load_config()["ch2"]["model2_fixed"]["N"]
-    quick.write_text(yaml.safe_dump(cfg))
-    assert dry() == {}
-    # a library module: the jobs that use it, and only those
-    fig_module = quick_run / "src/nlsph/ch2/figures.py"
-    fig_module.write_text(fig_module.read_text() + "\n# edited\n")
-    assert set(dry()) == {"fig2_1", "fig2_2", "fig2_3", "fig2_4", "fig2_5", "all"}
-    schemes = quick_run / "src/nlsph/ch2/schemes.py"
-    schemes.write_text(schemes.read_text() + "\n# edited\n")
-    assert {"model1_fixed", "model1_ac", "model2_fixed", "model2_ac",
-            "model_comparison"} <= set(dry())
+    assert set(dry(quick_run, write(tmp_path, cfg))) == {
+        "model2_fixed", "table_model2_fixed", "fig2_3", "benchmark_ch2", "all"}
+
+
+def test_adding_a_level_runs_that_level_and_the_merge(quick_run, tmp_path):
+    cfg = load_config()
+    d2 = cfg["ch4_2d"]["dirichlet_2d"]
+    d2["deltas"] = [*d2["deltas"], 0.125] if 0.125 not in d2["deltas"] else d2["deltas"]
+    planned = dry(quick_run, write(tmp_path, cfg))
+    assert planned.pop("dirichlet_2d_level") == len(d2["methods"])    # one per method, new delta only
+    assert set(planned) == {"dirichlet_2d", "table_dirichlet_2d", "fig4_2d_error", "fig4_2d_maps",
+                            "benchmark_ch4_2d", "all"}
+
+
+def test_corrupt_result_reruns_its_producer(quick_run):
+    path = quick_run / "results/ch3/stokes_unsteady.nc"
+    good = path.read_bytes()
+    try:
+        path.write_bytes(good[:100])                                  # a killed or foreign write
+        assert set(dry(quick_run)) == {"stokes_unsteady", "table_stokes_unsteady", "fig3_stokes",
+                                       "benchmark_ch3", "all"}
+    finally:
+        path.write_bytes(good)
+    assert dry(quick_run) == {}
+
+
+def test_stale_tmp_files_are_removed(quick_run):
+    tmp = quick_run / "results/ch3/stokes_steady.nc.abc123.tmp"
+    tmp.write_bytes(b"partial")
+    dry(quick_run)
+    assert not tmp.exists()
+
+
+# ----------------------------------------------------------------------------- fresh clone
+def test_fresh_clone_is_up_to_date(tmp_path):
+    """A clone of the committed repository plans nothing and a run leaves git status clean."""
+    if not (REPO / ".git").exists():
+        pytest.skip("not a git checkout")
+    clone = tmp_path / "clone"
+    subprocess.run(["git", "clone", "-q", str(REPO), str(clone)], check=True)
+    out = snakemake("-j2", cwd=clone, snakefile=clone / "Snakefile")
+    assert "Nothing to be done" in out.stdout + out.stderr, out.stdout[-3000:]
+    assert _git(clone, "status", "--porcelain") == ""

@@ -28,7 +28,7 @@ from .freshness import write_stamp
 # What each role imports besides the job's own module (by name, so that the code hash
 # of a job covers exactly these: nlsph.registry adds them to every job of the role).
 WRITERS = {"run": ["nlsph.io"], "level": ["nlsph.io"], "merge": ["nlsph.io"],
-           "table": ["nlsph.io", "nlsph.rates"], "figure": ["nlsph.io", "nlsph.plotting"],
+           "table": ["nlsph.io", "nlsph.rates", "nlsph.reporting"], "figure": ["nlsph.io", "nlsph.plotting"],
            "summary": []}
 
 
@@ -69,6 +69,7 @@ def execute(spec: dict) -> None:
         write_table = importlib.import_module("nlsph.rates").write_table
         df = resolve(spec["function"])(*_datasets(spec["inputs"]))
         write_table(df, outs["csv"], outs["md"], title=spec["title"])
+        importlib.import_module("nlsph.reporting").write_html(df, outs["html"], spec["title"])
     elif role == "figure":
         plotting = importlib.import_module("nlsph.plotting")
         plotting.use_style()

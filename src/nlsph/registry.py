@@ -92,6 +92,11 @@ class Job:
     threads: int = 1
     resources: dict = field(default_factory=dict)
     stamp: str = ""
+    # for the HTML report (not part of the stamp: a caption never reruns a job)
+    category: str = ""
+    subcategory: str = ""
+    caption: str = ""
+    caption_tables: list = field(default_factory=list)
 
     @property
     def stamp_file(self) -> str:
@@ -181,8 +186,10 @@ def plan(config: dict) -> list[Job]:
                 ins = t.inputs or (e.name,)
                 if all(i in located for i in ins):
                     code, src = _hash_for("table", [_split(t.function)[0]])
-                    outs = {"csv": f"results/tables/{t.name}.csv", "md": f"results/tables/{t.name}.md"}
-                    jobs.append(Job(
+                    outs = {"csv": f"results/tables/{t.name}.csv", "md": f"results/tables/{t.name}.md",
+                            "html": f"results/tables/{t.name}.html"}
+                    jobs.append(Job(category=ch.title, subcategory=e.name, caption=t.title,
+                                    caption_tables=[outs["csv"]],
                         rule=f"table_{t.name}", role="table", block=block, outputs=outs,
                         inputs=[located[i][1] for i in ins], sources=src,
                         log=f"results/logs/table_{t.name}.log",
@@ -194,7 +201,10 @@ def plan(config: dict) -> list[Job]:
                 if all(i in located for i in ins):
                     code, src = _hash_for("figure", [_split(f.function)[0]])
                     outs = {"pdf": f"figures/{f.name}.pdf", "png": f"figures/{f.name}.png"}
-                    jobs.append(Job(
+                    owners = [x for x in ch.experiments if x.name in ins]
+                    jobs.append(Job(category=ch.title, subcategory=e.name, caption=f.caption,
+                                    caption_tables=[f"results/tables/{t.name}.csv" for x in owners
+                                                    for t in x.tables],
                         rule=f.name, role="figure", block=block, outputs=outs,
                         inputs=[located[i][1] for i in ins], sources=src,
                         log=f"results/logs/{f.name}.log",

@@ -8,13 +8,17 @@ from collections import defaultdict
 from nlsph.config import check_resources, load_config, validate_config
 from nlsph.freshness import reconcile, remove_stale_tmp
 from nlsph.registry import assign_stamps, chapters, plan
+from nlsph.reporting import rst_text, table_summary
 
 SCHEMAS = REPO / "workflow" / "schemas"
 CHAPTERS = chapters()
 
 # the whole configuration: --configfile if given (no fallback to the paper file)
-_cfg = load_config(workflow.overwrite_configfiles, workflow.config_settings.config,
-                   REPO / "config" / "config.yaml")
+_cfg = load_config(
+    workflow.overwrite_configfiles,
+    workflow.config_settings.config,
+    REPO / "config" / "config.yaml",
+)
 config.clear()
 config.update(_cfg)
 LIMITS = validate_config(config, CHAPTERS, SCHEMAS)
@@ -27,14 +31,24 @@ if workflow.is_main_process:
     FRESHNESS = reconcile(JOBS)
 
 # jobs use the threads their rule declares, no more (BLAS, numba)
-THREAD_ENV = " ".join(f"{v}={{threads}}" for v in (
-    "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"))
-RUN = (f"{THREAD_ENV} NUMBA_CACHE_DIR=.snakemake/numba-cache PYTHONPATH={REPO / 'src'} "
-       f"{sys.executable} -m nlsph.jobs")
+THREAD_ENV = " ".join(
+    f"{v}={{threads}}"
+    for v in (
+        "OMP_NUM_THREADS",
+        "OPENBLAS_NUM_THREADS",
+        "MKL_NUM_THREADS",
+        "NUMBA_NUM_THREADS",
+    )
+)
+RUN = (
+    f"{THREAD_ENV} NUMBA_CACHE_DIR=.snakemake/numba-cache PYTHONPATH={REPO / 'src'} "
+    f"{sys.executable} -m nlsph.jobs"
+)
 
 
 def level_pattern(path, level):
-    return path.replace(f"/{level}.", "/{level}.")
+    """The wildcard pattern of a level job's path (its level id replaced by {level})."""
+    return "{level}".join(path.rsplit(level, 1))
 
 
 def _spec(by_level):
@@ -45,10 +59,30 @@ def _res(by_level, key):
     return lambda wc: by_level[wc.level].resources.get(key, 1)
 
 
+CAPTION = REPO / "workflow" / "report" / "caption.rst"
+
+
+def outputs(job):
+    """The job's outputs; figures (PNG) and tables (HTML) flagged for the report."""
+    outs = dict(job.outputs)
+    key = {"figure": "png", "table": "html"}.get(job.role)
+    if key:
+        outs[key] = report(outs[key], caption=str(CAPTION), category=job.category,
+                           subcategory=job.subcategory,
+                           labels={"kind": job.role, "name": job.rule.removeprefix("table_")})
+    return outs
+
+
+def caption(job):
+    """The caption: what the thesis claims, then the verdicts read from the rate tables."""
+    parts = [job.caption] + [table_summary(t) for t in job.caption_tables]
+    return rst_text(" ".join(p for p in parts if p))
+
+
 RULES = defaultdict(list)
 for _job in JOBS:
     RULES[_job.rule].append(_job)
-TARGETS = defaultdict(list)       # chapter block -> final outputs
+TARGETS = defaultdict(list)  # chapter block -> final outputs
 
 for _rule, _jobs in RULES.items():
     _j = _jobs[0]
@@ -62,7 +96,7 @@ for _rule, _jobs in RULES.items():
             input:
                 _j.inputs + _j.sources,
             output:
-                **_j.outputs,
+                **outputs(_j),
                 stamp=_j.stamp_file,
             log:
                 _j.log,
@@ -74,6 +108,7 @@ for _rule, _jobs in RULES.items():
                 runtime=_j.resources.get("runtime", 10),
             params:
                 job=json.dumps(_j.spec),
+                caption=caption(_j),
             shell:
                 RUN + " {params.job:q} 2> {log}"
 

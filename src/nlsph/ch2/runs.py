@@ -63,8 +63,9 @@ def check(name: str, cfg: dict) -> None:
 def estimate(cfg: dict) -> dict:
     """Memory (MB) and run time (minutes) of one chapter-2 job, for the parse-time guard.
 
-    Per run: steps = T/(c_dt h), neighbours ~ 2 delta/h + 2, a few arrays of N
-    neighbour weights; about 20 ns per particle-neighbour interaction (pessimistic)."""
+    Per run: about 40 arrays of N values plus the periodic copies (~ neighbours),
+    steps = T/(c_dt h), neighbours ~ 2 delta/h + 2, and about 20 ns per
+    particle-neighbour interaction and step (pessimistic)."""
     T, c_dt = cfg.get("T", 1.0), cfg["c_dt"]
     mem, seconds = 0.0, 0.0
     for N in cfg["N"]:
@@ -72,7 +73,7 @@ def estimate(cfg: dict) -> dict:
         deltas = [cfg["delta"]] if "delta" in cfg else [PATHS[p](h) for p in cfg["paths"]]
         for d in deltas:
             nb = 2 * d / h + 2
-            mem = max(mem, 8.0 * N * (nb + 40))
+            mem = max(mem, 8.0 * (40 * N + 4 * nb))
             seconds += len(cfg["schemes"]) * n_steps(h, c_dt, T) * N * nb * 20e-9
     return {"mem_mb": 300 + mem / 1e6, "runtime": 1 + seconds / 60}
 

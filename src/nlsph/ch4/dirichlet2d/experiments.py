@@ -44,7 +44,7 @@ def check(name: str, cfg: dict) -> None:
 
 # ----------------------------------------------------------------------------- table
 def morris_truncation_at_xstar(delta: float, eps: float) -> tuple[float, float]:
-    """Continuum truncation error of Morris (4.6)-(4.7) at x* = (1 + eps, 0) for the manufactured u.
+    r"""Continuum truncation error of Morris (4.6)-(4.7) at x* = (1 + eps, 0) for the manufactured u.
 
     T = w int_{B∩Ω} (u(x*) - u(y)) dy + w u(x*) int_{B\Ω} (1 + (1 - y1)/eps) dy - f(x*),
     by the ball and lens rules (no grid).  Also returns the leading term the thesis
