@@ -36,6 +36,15 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [320, 640, 1280, 2560]
     c_dt: 0.125
+  work_precision_ch2:    # error against time of the particle updates, NumPy baseline beside
+    models: ["I", "II"]
+    schemes: [1, 2]
+    paths: ["4h", "sqrt_h", "h2"]
+    delta: 0.2
+    N: [160, 320, 640]
+    c_dt: {"I": 0.25, "II": 0.125}
+    repeats: 3
+    baseline_N_max: 160
 ch4_1d:
   dirichlet_1d:          # Props 9-11: error(method, delta), discretization_error(method, delta)
     deltas: [0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625]
@@ -57,6 +66,12 @@ ch4_1d:
     kernels: [constant, linear]
     n_xi: 300
     n_bulk: 2001
+  work_precision_ch4_1d:
+    deltas: [0.1, 0.05, 0.025, 0.0125]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant]
+    m: 16
+    repeats: 3
 ch3:
   symbol_bounds:         # Theorem 7 / Lemma 10: |lam| bounds vs delta, half disk vs full disk vs G*
     kernels: [constant, linear, frac1, frac1.5]
@@ -116,6 +131,16 @@ ch3:
     path_delta0: 0.4
     path_N0: 8
     path_levels: 5
+  work_precision_ch3:
+    kernel: constant
+    delta: 0.2
+    n_angle_over_pi: 0.2
+    N: [8, 16, 32, 64]
+    N_ref: 128
+    path_delta0: 0.4
+    path_N0: 8
+    path_levels: 4
+    repeats: 3
 ch4_2d:
   dirichlet_2d_table:    # §4.2.1 bracket, eps = delta/3, last delta 0.0125 (notes item 25)
     deltas: [0.1, 0.05, 0.025, 0.0125]
@@ -125,3 +150,9 @@ ch4_2d:
     h_ratio: 4           # h = delta/4 and delta/8 (error on delta/8)
     methods: [proposed, morris, constant]
     map_delta: 0.05
+  work_precision_ch4_2d:
+    deltas: [0.2, 0.1, 0.05]
+    h_ratio: 3
+    methods: [proposed, morris, constant]
+    repeats: 3
+    baseline_max_unknowns: 60000

@@ -35,6 +35,15 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [160, 320, 640]
     c_dt: 0.125
+  work_precision_ch2:    # error against time of the particle updates, NumPy baseline beside
+    models: ["I", "II"]
+    schemes: [1, 2]
+    paths: ["4h", "sqrt_h", "h2"]
+    delta: 0.2
+    N: [80, 160]
+    c_dt: {"I": 0.25, "II": 0.125}
+    repeats: 3
+    baseline_N_max: 80
 ch4_1d:
   dirichlet_1d:
     deltas: [0.1, 0.05, 0.025, 0.0125]
@@ -56,6 +65,12 @@ ch4_1d:
     kernels: [constant, linear]
     n_xi: 60
     n_bulk: 201
+  work_precision_ch4_1d:
+    deltas: [0.1, 0.05, 0.025]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant]
+    m: 8
+    repeats: 3
 ch3:
   symbol_bounds:
     kernels: [constant, frac1]
@@ -115,6 +130,16 @@ ch3:
     path_delta0: 0.4
     path_N0: 8
     path_levels: 3
+  work_precision_ch3:
+    kernel: constant
+    delta: 0.2
+    n_angle_over_pi: 0.2
+    N: [8, 16]
+    N_ref: 32
+    path_delta0: 0.4
+    path_N0: 8
+    path_levels: 2
+    repeats: 3
 ch4_2d:
   dirichlet_2d_table:
     deltas: [0.1, 0.05, 0.025, 0.0125]
@@ -124,3 +149,9 @@ ch4_2d:
     h_ratio: 3
     methods: [proposed, morris, constant]
     map_delta: 0.1
+  work_precision_ch4_2d:
+    deltas: [0.2, 0.1]
+    h_ratio: 3
+    methods: [proposed, morris, constant]
+    repeats: 3
+    baseline_max_unknowns: 20000

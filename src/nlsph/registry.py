@@ -33,6 +33,7 @@ class Table:
     function: str                  # "module:function"
     title: str
     inputs: tuple = ()             # experiments read; () = the owning experiment
+    partial: bool = False          # built from those inputs the config has (cross-chapter tables)
 
 
 @dataclass(frozen=True)
@@ -102,6 +103,22 @@ class Job:
     def stamp_file(self) -> str:
         tail = f"{self.rule}/{self.level}" if self.level else self.rule
         return f"results/stamps/{tail}.json"
+
+
+WORK_PRECISION = ("work_precision_ch2", "work_precision_ch3", "work_precision_ch4_1d", "work_precision_ch4_2d")
+# tables across chapters, built from whichever of their inputs the configuration has
+GLOBAL_TABLES = (
+    Table("work_precision", "nlsph.workprecision:work_precision_table",
+          "Work-precision: error, median time and baseline time per method and level", WORK_PRECISION, True),
+    Table("time_to_error", "nlsph.workprecision:time_to_error_table",
+          "Time to reach a target error per method (log-log interpolation), and the cheapest method",
+          WORK_PRECISION, True),
+)
+
+
+def global_tables():
+    """Tables across chapters (see GLOBAL_TABLES)."""
+    return GLOBAL_TABLES
 
 
 def chapters() -> dict[str, Chapter]:
@@ -182,20 +199,7 @@ def plan(config: dict) -> list[Job]:
         for e in ch.experiments:
             if e.name not in cfg_block:
                 continue
-            for t in e.tables:
-                ins = t.inputs or (e.name,)
-                if all(i in located for i in ins):
-                    code, src = _hash_for("table", [_split(t.function)[0]])
-                    outs = {"csv": f"results/tables/{t.name}.csv", "md": f"results/tables/{t.name}.md",
-                            "html": f"results/tables/{t.name}.html"}
-                    jobs.append(Job(category=ch.title, subcategory=e.name, caption=t.title,
-                                    caption_tables=[outs["csv"]],
-                        rule=f"table_{t.name}", role="table", block=block, outputs=outs,
-                        inputs=[located[i][1] for i in ins], sources=src,
-                        log=f"results/logs/table_{t.name}.log",
-                        benchmark=f"results/benchmarks/table_{t.name}.tsv",
-                        spec={"role": "table", "function": t.function, "title": t.title,
-                              "code": code}))
+            jobs += _table_jobs(e.tables, located, block, ch.title, e.name, default_input=e.name)
             for f in e.figures:
                 ins = f.inputs or (e.name,)
                 if all(i in located for i in ins):
@@ -221,7 +225,30 @@ def plan(config: dict) -> list[Job]:
                     inputs=ins, sources=src, log=f"results/logs/{s.name}.log",
                     benchmark=f"results/benchmarks/{s.name}.tsv",
                     spec={"role": "summary", "function": s.function, "code": code}))
+    jobs += _table_jobs(global_tables(), located, "global", "Summaries across chapters", "")
     return jobs
+
+
+def _table_jobs(tables, located, block, category, owner, default_input=None):
+    """Jobs of ``tables``: each built when its inputs (all, or for a partial table, any) are configured."""
+    out = []
+    for t in tables:
+        ins = t.inputs or (default_input,)
+        if t.partial:
+            ins = tuple(i for i in ins if i in located)
+        if not ins or not all(i in located for i in ins):
+            continue
+        code, src = _hash_for("table", [_split(t.function)[0]])
+        outs = {"csv": f"results/tables/{t.name}.csv", "md": f"results/tables/{t.name}.md",
+                "html": f"results/tables/{t.name}.html"}
+        out.append(Job(category=category, subcategory=owner or t.name, caption=t.title,
+                       caption_tables=[outs["csv"]],
+                       rule=f"table_{t.name}", role="table", block=block, outputs=outs,
+                       inputs=[located[i][1] for i in ins], sources=src,
+                       log=f"results/logs/table_{t.name}.log",
+                       benchmark=f"results/benchmarks/table_{t.name}.tsv",
+                       spec={"role": "table", "function": t.function, "title": t.title, "code": code}))
+    return out
 
 
 def estimate(mod, cfg: dict) -> dict:

@@ -2,7 +2,25 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: Chapter 2 experiments (thesis section 2.3); one block per experiment rule.
 type: object
 propertyNames:
-  enum: [model1_fixed, model1_ac, model2_fixed, model2_ac, model_comparison]
+  enum: [model1_fixed, model1_ac, model2_fixed, model2_ac, model_comparison, work_precision_ch2]
+properties:
+  work_precision_ch2:
+    type: object
+    additionalProperties: false
+    required: [models, schemes, paths, delta, N, c_dt]
+    properties:
+      models: {type: array, minItems: 1, uniqueItems: true, items: {enum: ["I", "II"]}}
+      schemes: {type: array, minItems: 1, uniqueItems: true, items: {enum: [1, 2]}}
+      paths: {type: array, uniqueItems: true, items: {enum: ["4h", "sqrt_h", "h2"]}}
+      delta: {type: number, exclusiveMinimum: 0, description: "fixed horizon (support radius)"}
+      N: {type: array, minItems: 2, items: {type: integer, minimum: 8}}
+      c_dt:
+        type: object
+        additionalProperties: false
+        properties: {"I": {type: number, exclusiveMinimum: 0}, "II": {type: number, exclusiveMinimum: 0}}
+      T: {type: number, exclusiveMinimum: 0}
+      repeats: {type: integer, minimum: 3, description: "timed repetitions (median and spread)"}
+      baseline_N_max: {type: integer, minimum: 0, description: "NumPy baseline on the levels N <= this"}
 additionalProperties:
   type: object
   additionalProperties: false

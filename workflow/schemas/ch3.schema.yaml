@@ -103,6 +103,20 @@ properties:
         items: {enum: [constant, linear, frac1, "frac1.5", sine]}
       n_a: {type: integer, minimum: 4}
       delta_energy: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+  work_precision_ch3:
+    type: object
+    additionalProperties: false
+    required: [kernel, delta, n_angle_over_pi, N, N_ref, path_delta0, path_N0, path_levels]
+    properties:
+      kernel: {$ref: "#/$defs/kernel"}
+      delta: {type: number, exclusiveMinimum: 0}
+      n_angle_over_pi: {type: number, minimum: 0, maximum: 2}
+      N: {type: array, minItems: 2, items: {type: integer, minimum: 4, multipleOf: 2}}
+      N_ref: {type: integer, minimum: 8, multipleOf: 2}
+      path_delta0: {type: number, exclusiveMinimum: 0}
+      path_N0: {type: integer, minimum: 4, multipleOf: 2}
+      path_levels: {type: integer, minimum: 2}
+      repeats: {type: integer, minimum: 3}
   spectral_modes:
     type: object
     additionalProperties: false

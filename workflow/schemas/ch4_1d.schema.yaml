@@ -4,7 +4,7 @@ description: >
   The experiments' check() adds: 0 < delta < 1/2, m/delta an integer, nested m levels.
 type: object
 propertyNames:
-  enum: [dirichlet_1d, dirichlet_1d_hypotheses, dirichlet_1d_truncation]
+  enum: [dirichlet_1d, dirichlet_1d_hypotheses, dirichlet_1d_truncation, work_precision_ch4_1d]
 $defs:
   deltas:
     type: array
@@ -24,6 +24,16 @@ $defs:
     items: {enum: [constant, linear]}
   beta_max: {type: number, minimum: 1, default: 1.5, description: "cap of morris_capped (Morris et al. 1997)"}
 properties:
+  work_precision_ch4_1d:
+    type: object
+    additionalProperties: false
+    required: [deltas, methods, kernels, m]
+    properties:
+      deltas: {$ref: "#/$defs/deltas"}
+      methods: {$ref: "#/$defs/methods"}
+      kernels: {$ref: "#/$defs/kernels"}
+      m: {type: integer, minimum: 2, description: "grid h = delta/m"}
+      repeats: {type: integer, minimum: 3}
   dirichlet_1d:
     type: object
     additionalProperties: false

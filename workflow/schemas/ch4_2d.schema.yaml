@@ -2,8 +2,18 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: Chapter 4, §4.2.1 (2D, circular hole); one block per experiment rule.
 type: object
 propertyNames:
-  enum: [dirichlet_2d_table, dirichlet_2d]
+  enum: [dirichlet_2d_table, dirichlet_2d, work_precision_ch4_2d]
 properties:
+  work_precision_ch4_2d:
+    type: object
+    additionalProperties: false
+    required: [deltas, h_ratio, methods]
+    properties:
+      deltas: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}}
+      h_ratio: {type: integer, minimum: 1}
+      methods: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+      repeats: {type: integer, minimum: 3}
+      baseline_max_unknowns: {type: integer, minimum: 0}
   dirichlet_2d_table:
     type: object
     additionalProperties: false

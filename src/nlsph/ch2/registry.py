@@ -31,6 +31,12 @@ CHAPTERS = [Chapter(
                                  "Figure 2.5: is Model II more accurate than Model I?")),
                    figures=(Figure("fig2_5", F + "fig2_5", "Thesis Figure 2.5: Model I (one-sided B-spline) "
                                    "against Model II on the AC paths."),)),
+        Experiment("work_precision_ch2",
+                   figures=(Figure("work_precision_ch2", "nlsph.workprecision_figures:work_precision",
+                                   "Work-precision (chapter 2 particle schemes): error against the median wall time of the "
+                                   "computation per method, the baseline dashed; see tables work_precision "
+                                   "and time_to_error."),)),
     ),
-    summaries=(Summary("benchmark_ch2", "nlsph.ch2.benchmark:benchmark_table", "results/benchmarks/ch2.csv"),),
+    summaries=(Summary("benchmark_ch2", "nlsph.ch2.benchmark:benchmark_table", "results/benchmarks/ch2.csv",
+                       inputs=("model1_fixed", "model1_ac", "model2_fixed", "model2_ac", "model_comparison")),),
 )]

@@ -13,6 +13,7 @@ for the B-spline kernels (notes item 4).
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from functools import lru_cache
@@ -26,6 +27,7 @@ from .kernels import get_kernel
 from .labels import EQUATIONS, PATHS
 from .schemes import simulate
 
+LOG = logging.getLogger(__name__)
 MODEL_KERNELS = {"I": ("singular", "bspline_onesided"), "II": ("bspline",)}
 
 
@@ -133,6 +135,8 @@ def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:
                                  local=not fixed)
                 for k in out:
                     out[k][p, s, n] = r[k]
+                LOG.info("model %s %s scheme %d N=%d: error %.3e in %.2f s", model, path, scheme, N,
+                         r["error"], r["run_time"])
     steps = np.array([n_steps(hh, c_dt, T) for hh in h])
     dims = ("path", "scheme", "N")
     ds = xr.Dataset(

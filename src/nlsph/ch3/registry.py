@@ -37,6 +37,13 @@ CHAPTERS = [Chapter(
         _exp("spectral_modes", "Fourier discretisation: error against N and the joint path", (
             Figure("fig3_spectral", F + "fig3_spectral",
                    "Fourier discretisation: error against N at fixed delta and on the joint path."),)),
+        Experiment("work_precision_ch3",
+                   figures=(Figure("work_precision_ch3", "nlsph.workprecision_figures:work_precision",
+                                   "Work-precision (chapter 3 Fourier solves): error against the median wall time of the "
+                                   "computation per method, the baseline dashed; see tables work_precision "
+                                   "and time_to_error."),)),
     ),
-    summaries=(Summary("benchmark_ch3", "nlsph.ch3.benchmark:benchmark_table", "results/benchmarks/ch3.csv"),),
+    summaries=(Summary("benchmark_ch3", "nlsph.ch3.benchmark:benchmark_table", "results/benchmarks/ch3.csv",
+                       inputs=("symbol_bounds", "stokes_steady", "stokes_unsteady", "helmholtz", "navier_steady",
+                               "navier_dynamic", "lemma15_kernel", "spectral_modes")),),
 )]

@@ -32,6 +32,11 @@ CHAPTERS = [
                                      "Chapter 4, 1D: truncation error (Lemma 20), bulk and layer"),),
                        figures=(Figure("fig4_truncation", F1 + "fig4_truncation",
                                        "Lemma 20: truncation error in the bulk and in the boundary layer."),)),
+        Experiment("work_precision_ch4_1d",
+                   figures=(Figure("work_precision_ch4_1d", "nlsph.workprecision_figures:work_precision",
+                                   "Work-precision (1D Dirichlet methods): error against the median wall time of the "
+                                   "computation per method, the baseline dashed; see tables work_precision "
+                                   "and time_to_error."),)),
         ),
     ),
     Chapter(
@@ -51,6 +56,11 @@ CHAPTERS = [
                                        "Morris and constant extension."),
                                 Figure("fig4_2d_maps", F2 + "fig4_2d_maps",
                                        "§4.2.1: maps of u_delta,h - u around the hole."))),
+        Experiment("work_precision_ch4_2d",
+                   figures=(Figure("work_precision_ch4_2d", "nlsph.workprecision_figures:work_precision",
+                                   "Work-precision (2D Dirichlet methods): error against the median wall time of the "
+                                   "computation per method, the baseline dashed; see tables work_precision "
+                                   "and time_to_error."),)),
         ),
         summaries=(Summary("benchmark_ch4_2d", "nlsph.ch4.dirichlet2d.benchmark:write_benchmark",
                            "results/benchmarks/ch4_2d.csv", inputs=("dirichlet_2d",)),),

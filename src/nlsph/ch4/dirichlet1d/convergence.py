@@ -11,6 +11,8 @@ inhomogeneous routes of section 4.1.
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 import xarray as xr
 
@@ -19,6 +21,7 @@ from .operators import BETA_MAX
 from .problems import HOMOGENEOUS, INHOMOGENEOUS
 from .solve import ROUTES, solve
 
+LOG = logging.getLogger(__name__)
 THESIS = ("Propositions 9, 10, 11 (eqs. 4.2/4.3, 4.5, 4.6/4.7); inhomogeneous data by lifting and "
           "by the modified nonlocal gradient (end of section 4.1)")
 
@@ -58,6 +61,7 @@ def run(cfg: dict) -> xr.Dataset:
                 n_solves += nl
                 n_unknowns += nu
                 err_lv[a, b, c] = err
+                LOG.info("kernel %s method %s delta %g: error %.3e", kname, method, delta, err[-1])
                 disc[a, b, c] = diff[-1] if diff.size else np.nan
                 if diff.size >= 2:
                     disc_order[a, b, c] = np.log2(diff[-2] / diff[-1]) / np.log2(ms[-1] / ms[-2])
