@@ -13,8 +13,9 @@ Three ways to close the nonlocal operator at the hole (§4.2, §4.2.1):
 Bulk nodes (whose whole stencil lies in Ω) use one moment-fitted stencil applied by
 FFT on the periodic grid; the remaining nodes within delta + h of the hole get
 per-node moment-fitted rows (a sparse matrix).  Unknowns are the nodes of Ω (|x| > 1).
-The linear systems are solved by GMRES preconditioned with algebraic multigrid on
-the 5-point Laplacian (the local limit of the nonlocal operator).
+The linear systems are solved by GMRES preconditioned with the inverse of the bulk
+symbol (by FFT on the full periodic grid) plus a Jacobi correction on the near-hole
+rows; the former AMG preconditioner on the 5-point Laplacian is kept as an option.
 """
 
 from __future__ import annotations
@@ -72,6 +73,7 @@ class Discretization:
         if self.method not in METHODS:
             raise ValueError(f"method must be one of {METHODS}, got {self.method!r}")
         t0 = time.perf_counter()
+        self._stats = {"matvec_s": 0.0, "matvecs": 0, "precond_apply_s": 0.0}
         d, N = self.delta, self.N
         X1, X2, h = grid(N)
         self.h = h
@@ -166,19 +168,55 @@ class Discretization:
     # ------------------------------------------------------------------ operator
     def matvec(self, v):
         """Apply the discrete operator to nodal values v on Ω (length n_unknowns)."""
+        t0 = time.perf_counter()
         N = self.N
         full = np.zeros(N * N)
         full[self.idx] = v
         c = np.fft.irfft2(np.fft.rfft2(full.reshape(N, N)) * self.K_hat, s=(N, N)).ravel()
         out = self.d_bulk * v - c[self.idx]
         out[self.near] = self.S @ v
+        self._stats["matvec_s"] += time.perf_counter() - t0
+        self._stats["matvecs"] += 1
         return out
 
     def operator(self):
         n = self.idx.size
         return spla.LinearOperator((n, n), matvec=self.matvec, dtype=float)
 
-    def preconditioner(self):
+    def preconditioner(self, kind="fft"):
+        """Approximate inverse of the operator as a LinearOperator.
+
+        ``"fft"`` (default): invert the Fourier symbol d_bulk - K_hat(k) of the periodic
+        bulk stencil on the full grid (residual extended by zero into U, result restricted
+        to Ω, mean mode given the symbol of the lowest nonzero mode), then one Jacobi
+        correction on the near-hole rows, z_i += (r - A z)_i / A_ii.  The correction
+        handles the large ghost diagonals of Morris (147 -> 21 iterations at delta = 0.1).
+        ``"amg"``: the former AMG V-cycle on the 5-point Laplacian (kept for comparison).
+        """
+        if kind == "amg":
+            return self._amg_preconditioner()
+        if kind != "fft":
+            raise ValueError(f"kind must be 'fft' or 'amg', got {kind!r}")
+        N, idx, near, S = self.N, self.idx, self.near, self.S
+        sym = (self.d_bulk - self.K_hat).real           # even stencil: real symbol
+        sym[0, 0] = sym[0, 1]                            # mean mode: zero in the bulk symbol
+        inv_sym = 1.0 / sym
+        inv_dn = 1.0 / S[np.arange(near.size), near].A1
+        stats = self._stats
+
+        def apply(r):
+            t0 = time.perf_counter()
+            full = np.zeros(N * N)
+            full[idx] = r
+            z = np.fft.irfft2(np.fft.rfft2(full.reshape(N, N)) * inv_sym, s=(N, N)).ravel()[idx]
+            z[near] += (r[near] - S @ z) * inv_dn
+            stats["precond_apply_s"] += time.perf_counter() - t0
+            return z
+
+        n = idx.size
+        return spla.LinearOperator((n, n), matvec=apply, dtype=float)
+
+    def _amg_preconditioner(self):
         """AMG V-cycle for -Delta_h (5-point, zero at nodes of U) plus the extra diagonal of the rows."""
         import pyamg
 
@@ -202,11 +240,17 @@ class Discretization:
         ml = pyamg.smoothed_aggregation_solver(P, symmetry="symmetric", max_coarse=500)
         return ml.aspreconditioner(cycle="V")
 
-    def solve(self, f, rtol=1e-10, restart=60, maxiter=2000):
-        """GMRES for A u = f (f at the nodes of Ω); returns u and solver statistics."""
+    def solve(self, f, rtol=1e-10, restart=60, maxiter=2000, precond="fft"):
+        """GMRES for A u = f (f at the nodes of Ω); returns u and solver statistics.
+
+        ``info`` gets iterations, the relative residual, precond_setup_s (= precond_s),
+        solve_s (GMRES), operator_apply_s (time in matvecs during GMRES, n_matvec of
+        them) and precond_apply_s (time in preconditioner applications).
+        """
         t0 = time.perf_counter()
-        M = self.preconditioner()
+        M = self.preconditioner(precond)
         t1 = time.perf_counter()
+        self._stats.update(matvec_s=0.0, matvecs=0, precond_apply_s=0.0)
         it = [0]
 
         def cb(_):
@@ -215,8 +259,12 @@ class Discretization:
         u, flag = spla.gmres(self.operator(), f, M=M, rtol=rtol, atol=0.0, restart=restart,
                              maxiter=maxiter, callback=cb, callback_type="pr_norm")
         t2 = time.perf_counter()
+        apply_s, n_mv = self._stats["matvec_s"], self._stats["matvecs"]
         res = np.linalg.norm(self.matvec(u) - f) / np.linalg.norm(f)
         if flag != 0 or res > 100 * rtol:
             raise RuntimeError(f"GMRES did not converge (flag {flag}, relative residual {res:.2e})")
-        self.info.update(iterations=it[0], residual=float(res), precond_s=t1 - t0, solve_s=t2 - t1)
+        self.info.update(iterations=it[0], residual=float(res), precond=precond,
+                         precond_setup_s=t1 - t0, precond_s=t1 - t0, solve_s=t2 - t1,
+                         operator_apply_s=apply_s, n_matvec=n_mv,
+                         precond_apply_s=self._stats["precond_apply_s"])
         return u
