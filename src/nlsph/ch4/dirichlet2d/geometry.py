@@ -11,6 +11,7 @@ square-root end points.
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 from scipy.integrate import quad
 
@@ -92,8 +93,18 @@ def _to_grid(x, t, s):
     """z = t n + s n_perp in grid axes for nodes x (m, 2)."""
     r = np.hypot(x[:, 0], x[:, 1])
     n1, n2 = x[:, 0] / r, x[:, 1] / r
-    z1 = t * n1[:, None] - s * n2[:, None]
-    z2 = t * n2[:, None] + s * n1[:, None]
+    return _rotate(np.ascontiguousarray(t), np.ascontiguousarray(s), n1, n2)
+
+
+@nb.njit(parallel=True, cache=True)
+def _rotate(t, s, n1, n2):
+    m, k = t.shape
+    z1 = np.empty((m, k))
+    z2 = np.empty((m, k))
+    for i in nb.prange(m):
+        for j in range(k):
+            z1[i, j] = t[i, j] * n1[i] - s[i, j] * n2[i]
+            z2[i, j] = t[i, j] * n2[i] + s[i, j] * n1[i]
     return z1, z2
 
 
@@ -147,9 +158,36 @@ def monomial_exponents(degree: int):
 
 
 def moments(z1, z2, w, delta, degree):
-    """Scaled moments sum w (z1/delta)^a (z2/delta)^b, shape (m, n_monomials)."""
-    u1, u2 = z1 / delta, z2 / delta
-    return np.stack([np.sum(w * u1**a * u2**b, axis=-1) for a, b in monomial_exponents(degree)], -1)
+    """Scaled moments sum w (z1/delta)^a (z2/delta)^b, shape (m, n_monomials).
+
+    z1, z2, w: (m, q) (or broadcastable to it); monomials in ``monomial_exponents`` order.
+    """
+    z1, z2, w = np.broadcast_arrays(*(np.atleast_2d(np.asarray(a, float)) for a in (z1, z2, w)))
+    exps = np.array(monomial_exponents(degree), dtype=np.int64)
+    return _moments(np.ascontiguousarray(z1), np.ascontiguousarray(z2), np.ascontiguousarray(w),
+                    float(delta), int(degree), exps[:, 0].copy(), exps[:, 1].copy())
+
+
+@nb.njit(parallel=True, cache=True)
+def _moments(z1, z2, w, delta, degree, ea, eb):
+    m, q = z1.shape
+    nm = ea.shape[0]
+    out = np.zeros((m, nm))
+    for i in nb.prange(m):
+        p1 = np.empty(degree + 1)
+        p2 = np.empty(degree + 1)
+        acc = np.zeros(nm)
+        for j in range(q):
+            u1, u2 = z1[i, j] / delta, z2[i, j] / delta
+            p1[0] = 1.0
+            p2[0] = 1.0
+            for a in range(1, degree + 1):
+                p1[a] = p1[a - 1] * u1
+                p2[a] = p2[a - 1] * u2
+            for a in range(nm):
+                acc[a] += w[i, j] * p1[ea[a]] * p2[eb[a]]
+        out[i] = acc
+    return out
 
 
 def region_moments(x, delta, degree):

@@ -13,9 +13,10 @@ Three ways to close the nonlocal operator at the hole (§4.2, §4.2.1):
 Bulk nodes (whose whole stencil lies in Ω) use one moment-fitted stencil applied by
 FFT on the periodic grid; the remaining nodes within delta + h of the hole get
 per-node moment-fitted rows (a sparse matrix).  Unknowns are the nodes of Ω (|x| > 1).
-The linear systems are solved by GMRES preconditioned with the inverse of the bulk
-symbol (by FFT on the full periodic grid) plus a Jacobi correction on the near-hole
-rows; the former AMG preconditioner on the 5-point Laplacian is kept as an option.
+The linear systems are solved by right-preconditioned GMRES; the preconditioner
+inverts the bulk symbol by FFT on the full periodic grid and adds Jacobi sweeps on
+the near-hole rows (the former AMG preconditioner on the 5-point Laplacian is kept
+as an option).
 """
 
 from __future__ import annotations
@@ -80,7 +81,8 @@ class Discretization:
         self.w = geo.kernel_value(d)
         R2 = X1**2 + X2**2
         self.omega = R2 > 1.0 + 1e-12
-        self.idx = np.flatnonzero(self.omega.ravel())
+        self.mask = self.omega.ravel()
+        self.idx = np.flatnonzero(self.mask)
         self.pos = -np.ones(N * N, dtype=np.int64)
         self.pos[self.idx] = np.arange(self.idx.size)
         self.x = np.stack([X1.ravel()[self.idx], X2.ravel()[self.idx]], axis=1)
@@ -171,9 +173,9 @@ class Discretization:
         t0 = time.perf_counter()
         N = self.N
         full = np.zeros(N * N)
-        full[self.idx] = v
+        full[self.mask] = v
         c = np.fft.irfft2(np.fft.rfft2(full.reshape(N, N)) * self.K_hat, s=(N, N)).ravel()
-        out = self.d_bulk * v - c[self.idx]
+        out = self.d_bulk * v - c[self.mask]
         out[self.near] = self.S @ v
         self._stats["matvec_s"] += time.perf_counter() - t0
         self._stats["matvecs"] += 1
@@ -183,21 +185,23 @@ class Discretization:
         n = self.idx.size
         return spla.LinearOperator((n, n), matvec=self.matvec, dtype=float)
 
-    def preconditioner(self, kind="fft"):
-        """Approximate inverse of the operator as a LinearOperator.
+    def preconditioner(self, kind="fft", sweeps=3):
+        """Approximate inverse of the operator, a function r -> z.
 
         ``"fft"`` (default): invert the Fourier symbol d_bulk - K_hat(k) of the periodic
         bulk stencil on the full grid (residual extended by zero into U, result restricted
-        to Ω, mean mode given the symbol of the lowest nonzero mode), then one Jacobi
-        correction on the near-hole rows, z_i += (r - A z)_i / A_ii.  The correction
-        handles the large ghost diagonals of Morris (147 -> 21 iterations at delta = 0.1).
+        to Ω, mean mode given the symbol of the lowest nonzero mode), then ``sweeps``
+        Jacobi corrections on the near-hole rows, z_i += (r - A z)_i / A_ii.  Bulk rows
+        of A equal the periodic stencil, so A M = I except on the near-hole rows; the
+        Jacobi sweeps carry Morris' large ghost diagonals there (Morris at delta = 0.05,
+        N = 640: 291 iterations with the bare FFT inverse, 23 with these sweeps).
         ``"amg"``: the former AMG V-cycle on the 5-point Laplacian (kept for comparison).
         """
         if kind == "amg":
-            return self._amg_preconditioner()
+            return self._amg_preconditioner().matvec
         if kind != "fft":
             raise ValueError(f"kind must be 'fft' or 'amg', got {kind!r}")
-        N, idx, near, S = self.N, self.idx, self.near, self.S
+        N, mask, near, S = self.N, self.mask, self.near, self.S
         sym = (self.d_bulk - self.K_hat).real           # even stencil: real symbol
         sym[0, 0] = sym[0, 1]                            # mean mode: zero in the bulk symbol
         inv_sym = 1.0 / sym
@@ -207,14 +211,15 @@ class Discretization:
         def apply(r):
             t0 = time.perf_counter()
             full = np.zeros(N * N)
-            full[idx] = r
-            z = np.fft.irfft2(np.fft.rfft2(full.reshape(N, N)) * inv_sym, s=(N, N)).ravel()[idx]
-            z[near] += (r[near] - S @ z) * inv_dn
+            full[mask] = r
+            z = np.fft.irfft2(np.fft.rfft2(full.reshape(N, N)) * inv_sym, s=(N, N)).ravel()[mask]
+            rn = r[near]
+            for _ in range(sweeps):
+                z[near] += (rn - S @ z) * inv_dn
             stats["precond_apply_s"] += time.perf_counter() - t0
             return z
 
-        n = idx.size
-        return spla.LinearOperator((n, n), matvec=apply, dtype=float)
+        return apply
 
     def _amg_preconditioner(self):
         """AMG V-cycle for -Delta_h (5-point, zero at nodes of U) plus the extra diagonal of the rows."""
@@ -241,30 +246,94 @@ class Discretization:
         return ml.aspreconditioner(cycle="V")
 
     def solve(self, f, rtol=1e-10, restart=60, maxiter=2000, precond="fft"):
-        """GMRES for A u = f (f at the nodes of Ω); returns u and solver statistics.
+        """Right-preconditioned GMRES for A u = f (f at the nodes of Ω); returns u.
 
-        ``info`` gets iterations, the relative residual, precond_setup_s (= precond_s),
-        solve_s (GMRES), operator_apply_s (time in matvecs during GMRES, n_matvec of
-        them) and precond_apply_s (time in preconditioner applications).
+        Stops when the true residual ||f - A u|| <= rtol ||f||.  ``info`` gets
+        iterations, the relative residual, precond_setup_s (also as precond_s),
+        solve_s (GMRES), operator_apply_s (time in the n_matvec operator applications
+        during GMRES) and precond_apply_s (time in preconditioner applications).
         """
         t0 = time.perf_counter()
         M = self.preconditioner(precond)
         t1 = time.perf_counter()
         self._stats.update(matvec_s=0.0, matvecs=0, precond_apply_s=0.0)
-        it = [0]
-
-        def cb(_):
-            it[0] += 1
-
-        u, flag = spla.gmres(self.operator(), f, M=M, rtol=rtol, atol=0.0, restart=restart,
-                             maxiter=maxiter, callback=cb, callback_type="pr_norm")
+        u, its = gmres_right(self.matvec, M, f, rtol=rtol, restart=restart, maxiter=maxiter)
         t2 = time.perf_counter()
         apply_s, n_mv = self._stats["matvec_s"], self._stats["matvecs"]
         res = np.linalg.norm(self.matvec(u) - f) / np.linalg.norm(f)
-        if flag != 0 or res > 100 * rtol:
-            raise RuntimeError(f"GMRES did not converge (flag {flag}, relative residual {res:.2e})")
-        self.info.update(iterations=it[0], residual=float(res), precond=precond,
+        if res > 100 * rtol:
+            raise RuntimeError(f"GMRES did not converge ({its} iterations, relative residual {res:.2e})")
+        self.info.update(iterations=its, residual=float(res), precond=precond,
                          precond_setup_s=t1 - t0, precond_s=t1 - t0, solve_s=t2 - t1,
                          operator_apply_s=apply_s, n_matvec=n_mv,
                          precond_apply_s=self._stats["precond_apply_s"])
         return u
+
+
+def gmres_right(matvec, psolve, b, rtol=1e-10, restart=60, maxiter=2000):
+    """GMRES(restart) with right preconditioning, A M y = b, u = M y.
+
+    Parameters
+    ----------
+    matvec, psolve : callable
+        v -> A v and r -> M r on arrays of shape (n,).
+    b : ndarray, shape (n,)
+        Right-hand side.
+    rtol : float
+        Stop when the residual ||b - A u|| (the true one: right preconditioning
+        minimises it directly) is at most rtol ||b||.
+    restart, maxiter : int
+        Krylov dimension per cycle and total number of iterations.
+
+    Returns
+    -------
+    u : ndarray, shape (n,)
+    iterations : int
+
+    Notes
+    -----
+    Classical Gram-Schmidt applied twice ("twice is enough"): two matrix-vector
+    products with the basis per pass instead of one dot and one axpy per basis
+    vector (modified Gram-Schmidt), the same orthogonality.  Givens rotations on
+    the Hessenberg matrix give the residual norm at every step.
+    """
+    n = b.size
+    bnorm = np.linalg.norm(b)
+    u = np.zeros(n)
+    if bnorm == 0.0:
+        return u, 0
+    V = np.empty((restart + 1, n))
+    r = b.copy()
+    its = 0
+    while True:
+        beta = np.linalg.norm(r)
+        if beta <= rtol * bnorm or its >= maxiter:
+            return u, its
+        V[0] = r / beta
+        H = np.zeros((restart + 1, restart))
+        g = np.zeros(restart + 1)
+        g[0] = beta
+        cs, sn = np.zeros(restart), np.zeros(restart)
+        for k in range(restart):
+            w = matvec(psolve(V[k]))
+            its += 1
+            h = V[:k + 1] @ w
+            w -= h @ V[:k + 1]
+            h2 = V[:k + 1] @ w
+            w -= h2 @ V[:k + 1]
+            H[:k + 1, k] = h + h2
+            H[k + 1, k] = hn = np.linalg.norm(w)
+            if hn > 0.0:
+                V[k + 1] = w / hn
+            for i in range(k):
+                a, c = H[i, k], H[i + 1, k]
+                H[i, k], H[i + 1, k] = cs[i] * a + sn[i] * c, -sn[i] * a + cs[i] * c
+            den = np.hypot(H[k, k], H[k + 1, k])
+            cs[k], sn[k] = H[k, k] / den, H[k + 1, k] / den
+            H[k, k], H[k + 1, k] = den, 0.0
+            g[k + 1], g[k] = -sn[k] * g[k], cs[k] * g[k]
+            if abs(g[k + 1]) <= rtol * bnorm or its >= maxiter or hn == 0.0:
+                break
+        y = np.linalg.solve(np.triu(H[:k + 1, :k + 1]), g[:k + 1])
+        u += psolve(y @ V[:k + 1])
+        r = b - matvec(u)

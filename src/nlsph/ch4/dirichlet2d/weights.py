@@ -66,24 +66,28 @@ def _fit(W0, Z, M, ea, eb, delta):
     nm = ea.shape[0]
     W = np.zeros_like(W0)
     resid = np.zeros(m)
+    V = np.zeros((nm, k))       # the same monomials at the same offsets for every node
+    for a in range(nm):
+        for j in range(k):
+            V[a, j] = (Z[j, 0] / delta) ** ea[a] * (Z[j, 1] / delta) ** eb[a]
     for i in nb.prange(m):
-        V = np.zeros((nm, k))
-        for a in range(nm):
-            for j in range(k):
-                V[a, j] = (Z[j, 0] / delta) ** ea[a] * (Z[j, 1] / delta) ** eb[a]
         w0 = W0[i]
         G = np.zeros((nm, nm))
         rhs = M[i].copy()
         for a in range(nm):
             for j in range(k):
-                rhs[a] -= V[a, j] * w0[j]
+                if w0[j] != 0.0:       # skipping zero terms leaves the sums bit-identical
+                    rhs[a] -= V[a, j] * w0[j]
             for b in range(nm):
                 acc = 0.0
                 for j in range(k):
-                    acc += V[a, j] * w0[j] * V[b, j]
+                    if w0[j] != 0.0:
+                        acc += V[a, j] * w0[j] * V[b, j]
                 G[a, b] = acc
         lam = np.linalg.solve(G, rhs)
         for j in range(k):
+            if w0[j] == 0.0:
+                continue
             c = 0.0
             for a in range(nm):
                 c += lam[a] * V[a, j]
