@@ -24,6 +24,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
+import numba as nb
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
@@ -88,6 +89,7 @@ class Discretization:
         self.x = np.stack([X1.ravel()[self.idx], X2.ravel()[self.idx]], axis=1)
         # bulk stencil, applied by FFT
         I, Wb, res_b = bulk_stencil(d, h, q=8)
+        self.I_bulk, self.W_bulk = I, self.w * Wb
         K = np.zeros((N, N))
         np.add.at(K, (I[:, 0] % N, I[:, 1] % N), self.w * Wb)
         self.K_hat = np.fft.rfft2(K)
@@ -154,18 +156,13 @@ class Discretization:
         return S
 
     def _append(self, rows, cols, vals, local, near, I, Wmat):
-        N = self.N
-        g = self.idx[near[local]]
-        gi, gj = np.divmod(g, N)
-        ci = (gi[:, None] + I[None, :, 0]) % N
-        cj = (gj[:, None] + I[None, :, 1]) % N
-        col = self.pos[ci * N + cj]
-        keep = Wmat != 0
-        if np.any(col[keep] < 0):
+        r, c, v, bad = _row_entries(local, self.idx[near[local]], np.ascontiguousarray(I),
+                                    np.ascontiguousarray(Wmat), self.pos, self.N)
+        if bad:
             raise RuntimeError("a quadrature weight fell on a node of U")
-        rows.append(np.broadcast_to(local[:, None], Wmat.shape)[keep])
-        cols.append(col[keep])
-        vals.append(Wmat[keep])
+        rows.append(r)
+        cols.append(c)
+        vals.append(v)
 
     # ------------------------------------------------------------------ operator
     def matvec(self, v):
@@ -268,6 +265,31 @@ class Discretization:
                          operator_apply_s=apply_s, n_matvec=n_mv,
                          precond_apply_s=self._stats["precond_apply_s"])
         return u
+
+
+@nb.njit(cache=True)
+def _row_entries(local, g, I, Wmat, pos, N):
+    # nonzero (row, column, value) of rows local with grid nodes g and stencil offsets I
+    m, k = Wmat.shape
+    cnt = 0
+    for a in range(m):
+        for b in range(k):
+            if Wmat[a, b] != 0.0:
+                cnt += 1
+    rows = np.empty(cnt, np.int64)
+    cols = np.empty(cnt, np.int64)
+    vals = np.empty(cnt)
+    bad = False
+    t = 0
+    for a in range(m):
+        gi, gj = g[a] // N, g[a] % N
+        for b in range(k):
+            if Wmat[a, b] != 0.0:
+                c = pos[((gi + I[b, 0]) % N) * N + (gj + I[b, 1]) % N]
+                bad |= c < 0
+                rows[t], cols[t], vals[t] = local[a], c, Wmat[a, b]
+                t += 1
+    return rows, cols, vals, bad
 
 
 def gmres_right(matvec, psolve, b, rtol=1e-10, restart=60, maxiter=2000):

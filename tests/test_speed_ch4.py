@@ -1,0 +1,58 @@
+"""Fast solvers and baselines of chapter 4 agree with tight direct solves of the same systems."""
+import numpy as np
+import pytest
+
+from nlsph.ch4.dirichlet1d.baseline import solve_sparse
+from nlsph.ch4.dirichlet1d.kernels import get_kernel
+from nlsph.ch4.dirichlet1d.problems import HOMOGENEOUS, INHOMOGENEOUS
+from nlsph.ch4.dirichlet1d.solve import solve
+from nlsph.ch4.dirichlet2d import manufactured as mf
+from nlsph.ch4.dirichlet2d.baseline import solve_direct, sparse_matrix
+from nlsph.ch4.dirichlet2d.solver import Discretization
+
+
+@pytest.mark.parametrize("method", ["proposed", "constant", "morris", "morris_capped"])
+@pytest.mark.parametrize("kernel", ["constant", "linear"])
+def test_1d_sparse_baseline_equals_banded_solve(method, kernel):
+    k = get_kernel(kernel)
+    x, u = solve(method, k, 0.05, 16, HOMOGENEOUS)
+    xb, ub = solve_sparse(method, k, 0.05, 16, HOMOGENEOUS)
+    assert np.array_equal(x, xb)
+    assert np.abs(u - ub).max() < 1e-10 * np.abs(u).max()     # two LU orderings: rounding x condition
+
+
+@pytest.mark.parametrize("route", ["lifting", "modified_gradient"])
+def test_1d_sparse_baseline_inhomogeneous_routes(route):
+    k = get_kernel("constant")
+    _, u = solve("proposed", k, 0.1, 16, INHOMOGENEOUS, route)
+    _, ub = solve_sparse("proposed", k, 0.1, 16, INHOMOGENEOUS, route)
+    assert np.abs(u - ub).max() < 1e-12 * np.abs(u).max()
+
+
+@pytest.mark.parametrize("method", ["proposed", "morris", "constant"])
+def test_2d_sparse_matrix_is_the_operator(method):
+    D = Discretization(method, 0.2, 80)
+    A = sparse_matrix(D)
+    v = np.random.default_rng(1).standard_normal(D.idx.size)
+    assert np.abs(A @ v - D.matvec(v)).max() < 1e-12 * np.abs(A @ v).max()
+
+
+@pytest.mark.parametrize("method", ["proposed", "morris", "constant"])
+def test_2d_preconditioned_gmres_equals_direct_solve(method):
+    ub, D0 = solve_direct(method, 0.2, 80)
+    D = Discretization(method, 0.2, 80)
+    u = D.solve(mf.source(D.x[:, 0], D.x[:, 1]))
+    assert np.abs(u - ub).max() < 1e-8 * np.abs(ub).max()
+    assert D.info["iterations"] < 40
+    for key in ("assemble_s", "precond_setup_s", "operator_apply_s", "solve_s", "n_unknowns"):
+        assert key in D.info
+
+
+def test_2d_amg_option_agrees():
+    D = Discretization("proposed", 0.2, 80)
+    f = mf.source(D.x[:, 0], D.x[:, 1])
+    u = D.solve(f)
+    ua = D.solve(f, precond="amg")
+    assert np.abs(u - ua).max() < 1e-8 * np.abs(u).max()
+    with pytest.raises(ValueError, match="kind"):
+        D.preconditioner("jacobi")
