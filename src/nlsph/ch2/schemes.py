@@ -149,23 +149,35 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     """One step of (2.10) (scheme 1) or (2.12) (scheme 2); returns interactions used.
 
     xe, ue, be, che: positions (unwrapped), u, b = sin x and c_hat over three periods
-    (entry n + j is particle j); cx: cos x at the particles."""
+    (entry n + j is particle j); cx: cos x at the particles.  The weights W^L_{k,j} of
+    ``model1_weights`` are formed and used in the same pass (same operations in the
+    same order, so the result is bit-identical to weights-then-update)."""
     n = cx.size
-    W = np.empty(n)
     count = 0
     for j in range(n):
         m = n + j
         s = 1 if side[j] == 0 else -1          # side 0: c_hat > 0, upwind neighbours on the left
-        uj, bj, chj = ue[m], be[m], che[m]
-        L = model1_weights(xe, m, s, R, code, W)
+        uj, bj, chj, xj = ue[m], be[m], che[m], xe[m]
         acc = 0.0
-        for k in range(1, L + 1):
+        prev = 0.0
+        d = s * (xj - xe[m - s])
+        k = 1
+        while True:
+            dn = s * (xj - xe[m - s * (k + 1)]) if k < n - 1 else np.inf
+            last = not (d <= R and dn <= R)
+            P = 1.0 if last else moment_cdf(d, R, code)
+            Wk = (P - prev) / d
             i = m - s * k
             if scheme == 1:
-                acc += (chj * uj - che[i] * ue[i]) * W[k - 1]
+                acc += (chj * uj - che[i] * ue[i]) * Wk
             else:
-                acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * W[k - 1]
-        count += L
+                acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * Wk
+            if last:
+                break
+            prev = P
+            d = dn
+            k += 1
+        count += k
         acc *= s
         if scheme == 1:
             acc += cx[j] * uj                  # b'(x_j) u_j  (cx holds b')
@@ -246,9 +258,9 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):
     count = 0
     for step in range(n_steps):
         t = step * dt
-        positions(s0, h0, t, x, b1)
         eb = math.exp(b1 * t)
         for j in range(n):
+            x[j] = 2.0 * math.atan2(s0[j] * eb, h0[j])       # positions(), inlined
             # half angle of x = 2 atan2(s0 e^{b1 t}, h0) without trigonometry
             hs, hc = s0[j] * eb, h0[j]
             rinv = 1.0 / math.sqrt(hs * hs + hc * hc)
@@ -260,14 +272,35 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):
             cx[j] = b1 * c                                     # b'(x_j)
             cxs[j] = c
             sxs[j] = sn
-            for p in range(3):
-                xe[p * n + j] = x[j] + (p - 1) * TWO_PI
-                ue[p * n + j] = u[j]
-                be[p * n + j] = b1 * sn
-                che[p * n + j] = chat
-                sign = 1.0 if p == 1 else -1.0              # half angle of x -+ 2 pi
-                hce[p * n + j] = sign * hc
-                hse[p * n + j] = sign * hs
+            xe[n + j] = x[j] + 0.0
+            ue[n + j] = u[j]
+            if model == 1:
+                be[n + j] = b1 * sn
+                che[n + j] = chat
+            else:
+                hce[n + j] = hc
+                hse[n + j] = hs
+        # periodic copies x -+ 2 pi only as far as a neighbour search can reach: the
+        # particles within R of the other end, plus the two the search reads beyond
+        gl = 0
+        while gl < n and x[n - 1 - gl] - TWO_PI >= x[0] - R:
+            gl += 1
+        gr = 0
+        while gr < n and x[gr] + TWO_PI <= x[n - 1] + R:
+            gr += 1
+        gl = min(n, gl + 2)
+        gr = min(n, gr + 2)
+        for q in range(gl + gr):
+            j, p = (n - 1 - q, 0) if q < gl else (q - gl, 2)
+            a, b = p * n + j, n + j
+            xe[a] = x[j] + (p - 1) * TWO_PI
+            ue[a] = ue[b]
+            if model == 1:
+                be[a] = be[b]
+                che[a] = che[b]
+            else:
+                hce[a] = -hce[b]                              # half angle of x -+ 2 pi
+                hse[a] = -hse[b]
         _source(cxs, sxs, t, coef, side, f)
         if model == 1:
             count += _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un)
