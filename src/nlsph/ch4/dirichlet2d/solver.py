@@ -314,9 +314,10 @@ def gmres_right(matvec, psolve, b, rtol=1e-10, restart=60, maxiter=2000):
 
     Notes
     -----
-    Classical Gram-Schmidt applied twice ("twice is enough"): two matrix-vector
-    products with the basis per pass instead of one dot and one axpy per basis
-    vector (modified Gram-Schmidt), the same orthogonality.  Givens rotations on
+    Classical Gram-Schmidt, two matrix-vector products with the basis instead of
+    one dot and one axpy per basis vector (modified Gram-Schmidt), repeated when
+    the norm drops below 0.7 of its value (Daniel-Gragg-Kaufman-Stewart), which
+    keeps the orthogonality of modified Gram-Schmidt or better.  Givens rotations on
     the Hessenberg matrix give the residual norm at every step.
     """
     n = b.size
@@ -339,12 +340,17 @@ def gmres_right(matvec, psolve, b, rtol=1e-10, restart=60, maxiter=2000):
         for k in range(restart):
             w = matvec(psolve(V[k]))
             its += 1
+            w0 = np.linalg.norm(w)
             h = V[:k + 1] @ w
             w -= h @ V[:k + 1]
-            h2 = V[:k + 1] @ w
-            w -= h2 @ V[:k + 1]
-            H[:k + 1, k] = h + h2
-            H[k + 1, k] = hn = np.linalg.norm(w)
+            hn = np.linalg.norm(w)
+            if hn < 0.7 * w0:                # cancellation: orthogonalise again (DGKS)
+                h2 = V[:k + 1] @ w
+                w -= h2 @ V[:k + 1]
+                h += h2
+                hn = np.linalg.norm(w)
+            H[:k + 1, k] = h
+            H[k + 1, k] = hn
             if hn > 0.0:
                 V[k + 1] = w / hn
             for i in range(k):
