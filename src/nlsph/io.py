@@ -2,7 +2,10 @@
 
 Every experiment writes exactly one netCDF file.  The file is first written to a
 temporary name in the target directory and renamed at the end, so a failed job
-never leaves a partial result behind.
+never leaves a partial result behind (a killed one may leave the temporary file:
+:func:`remove_stale_tmp` deletes those).  Files are self-describing: CF-1.8 and
+ACDD-1.3 global attributes next to this project's provenance attributes, and a
+``long_name`` and ``units`` on every variable (:mod:`nlsph.metadata`).
 """
 
 from __future__ import annotations
@@ -13,9 +16,14 @@ import importlib.metadata as _md
 import json
 import os
 import platform
+import re
+import shlex
+import socket
 import subprocess
+import sys
 import tempfile
 import time
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -23,8 +31,16 @@ import numpy as np
 # The dirty flag is about the code and config that produce the numbers, not about the
 # archived outputs (results/, figures/) that a regeneration rewrites.
 CODE_PATHS = ("src", "workflow", "Snakefile", "config", "pyproject.toml")
-PACKAGES = ("numpy", "scipy", "xarray", "netCDF4", "pandas", "matplotlib", "numba", "snakemake")
 _REPO = Path(__file__).resolve().parents[2]
+
+THESIS = "H. Lee, Some Applications of Nonlocal Models to SPH-like Methods, Columbia 2021"
+REFERENCES = ("H. Lee, Some Applications of Nonlocal Models to Smoothed Particle "
+              "Hydrodynamics-like Methods, PhD thesis, Columbia University, 2021")
+CONVENTIONS = "CF-1.8, ACDD-1.3"
+LICENSE = "MIT"
+# Temporary names: <target>.<host>-<pid>.<random>.tmp, so that a live writer's file is
+# told apart from one a killed job left behind.
+_TMP_RE = re.compile(r"\.(?P<host>[^.]+)-(?P<pid>\d+)\.[^.]+\.tmp$")
 
 
 def git_state(repo: Path = _REPO) -> tuple[str, bool]:
@@ -41,32 +57,163 @@ def git_state(repo: Path = _REPO) -> tuple[str, bool]:
         return "unknown", True
 
 
-def package_versions() -> dict[str, str]:
-    """Versions of the packages the numbers depend on."""
+@lru_cache(maxsize=1)
+def _distributions() -> dict[str, list[str]]:
+    return _md.packages_distributions()
+
+
+def package_versions(modules=None) -> dict[str, str]:
+    """Versions of every installed distribution the running process has imported.
+
+    Parameters
+    ----------
+    modules : iterable of str, optional
+        Module names (``sys.modules`` by default); their top-level names are mapped
+        to distributions with ``importlib.metadata.packages_distributions()``.
+
+    Returns
+    -------
+    dict
+        distribution name -> version, plus ``"python"``; the standard library and
+        modules of no installed distribution are left out.
+
+    Examples
+    --------
+    >>> import numpy
+    >>> "numpy" in package_versions()
+    True
+    """
+    names = sys.modules if modules is None else modules
+    top = {str(m).partition(".")[0] for m in list(names)}
+    dists = _distributions()
     out = {"python": platform.python_version()}
-    for name in PACKAGES:
-        try:
-            out[name] = _md.version(name)
-        except _md.PackageNotFoundError:
-            out[name] = "absent"
+    for name in sorted(top):
+        for dist in dists.get(name, ()):
+            if dist in out:
+                continue
+            try:
+                out[dist] = _md.version(dist)
+            except _md.PackageNotFoundError:
+                continue
     return out
 
 
-def provenance(experiment: str, cfg: dict, wall_time: float, thesis: str = "") -> dict:
-    """Global attributes recorded in every result file."""
+def provenance(experiment: str, cfg: dict, wall_time: float, thesis: str = "",
+               command: str | None = None) -> dict:
+    """Global attributes recorded in every result file.
+
+    The provenance names (``experiment``, ``thesis``, ``thesis_reproduces``,
+    ``git_commit``, ``git_dirty``, ``config_json``, ``package_versions``,
+    ``wall_time_s``, ``created``, ``host_cpus``) are read by the tables, the
+    benchmarks and the reviews and do not change; the CF/ACDD attributes
+    (``Conventions``, ``title``, ``summary``, ``history``, ``source``,
+    ``references``, ``date_created``, ``license``) describe the file to generic tools.
+    ``command`` (default: this process' command line) goes into ``history``.
+    """
     commit, dirty = git_state()
+    created = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    command = shlex.join(sys.argv) if command is None else command
+    what = f" ({thesis})" if thesis else ""
     return {
+        "Conventions": CONVENTIONS,
+        "title": f"nlsph replication of H. Lee (2021): experiment {experiment}{what}",
+        "summary": (f"Results of the experiment '{experiment}' of the nlsph pipeline, which "
+                    f"reproduces {thesis or 'results'} of the thesis {REFERENCES}. The "
+                    "configuration is in config_json; every variable has long_name and units."),
+        "history": f"{created} {command} (nlsph at git {commit}{' with local changes' if dirty else ''})",
+        "source": f"nlsph {_nlsph_version()} (python {platform.python_version()}), git {commit}",
+        "references": REFERENCES,
+        "date_created": created,
+        "license": LICENSE,
         "experiment": experiment,
-        "thesis": "H. Lee, Some Applications of Nonlocal Models to SPH-like Methods, Columbia 2021",
+        "thesis": THESIS,
         "thesis_reproduces": thesis,
         "git_commit": commit,
         "git_dirty": int(dirty),
         "config_json": json.dumps(cfg, sort_keys=True, default=_jsonable),
         "package_versions": json.dumps(package_versions(), sort_keys=True),
         "wall_time_s": float(wall_time),
-        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "created": created,
         "host_cpus": os.cpu_count() or 0,
     }
+
+
+def _nlsph_version() -> str:
+    try:
+        return _md.version("nlsph")
+    except _md.PackageNotFoundError:
+        return "unknown"
+
+
+def _umask() -> int:
+    """The process umask, without changing it where /proc tells it."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def remove_stale_tmp(root, *, min_age_s: float = 600.0) -> list[Path]:
+    """Delete the ``*.tmp`` files that killed writes left under ``root``.
+
+    Parameters
+    ----------
+    root : path
+        A results directory, searched recursively.
+    min_age_s : float, optional
+        A temporary file written by a process on this host is deleted as soon as
+        that process is gone; one from another host (a cluster node) or without the
+        writer in its name is deleted once it is older than this (seconds), so a
+        write still under way elsewhere is not broken.
+
+    Returns
+    -------
+    list of Path
+        The files deleted.
+
+    Examples
+    --------
+    >>> remove_stale_tmp("results")  # doctest: +SKIP
+    [PosixPath('results/ch2/model1_fixed.nc.host-4242.k3j9x.tmp')]
+    """
+    root = Path(root)
+    if not root.is_dir():
+        return []
+    host, now, removed = _host(), time.time(), []
+    for path in sorted(root.rglob("*.tmp")):
+        if not path.is_file():
+            continue
+        m = _TMP_RE.search(path.name)
+        try:
+            if m and m["host"] == host:
+                stale = not _pid_alive(int(m["pid"]))
+            else:
+                stale = now - path.stat().st_mtime > min_age_s
+            if stale:
+                path.unlink()
+                removed.append(path)
+        except FileNotFoundError:
+            continue
+    return removed
+
+
+def _host() -> str:
+    return re.sub(r"[^A-Za-z0-9_]", "_", socket.gethostname().split(".")[0]) or "host"
 
 
 def _jsonable(obj):
@@ -77,23 +224,57 @@ def _jsonable(obj):
     raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
 
 
-def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float) -> Path:
+def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
+                 command: str | None = None) -> Path:
     """Write ``ds`` with provenance to ``path`` atomically (temporary name, then rename).
 
-    ``ds.attrs['thesis_reproduces']``, when set by the experiment, is kept.
-    Floating variables are zlib-compressed.
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The experiment's result. ``ds.attrs['thesis_reproduces']`` is kept, and so
+        are a ``title`` or ``summary`` the experiment set.
+    path : path
+        Target file; its directory is created.
+    experiment, cfg, wall_time, command
+        Recorded as provenance (:func:`provenance`).
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    ValueError
+        When a variable or coordinate has no long_name or units and
+        :data:`nlsph.metadata.DEFAULTS` has none for its name.
+
+    Notes
+    -----
+    Every variable and coordinate gets ``long_name`` and ``units``
+    (:func:`nlsph.metadata.describe`). Floating variables are zlib-compressed. The
+    file is created with the permissions of the user's umask (``mkstemp`` would
+    leave 0600).
     """
+    import netCDF4  # noqa: F401  (the writer's backend, imported before the package list)
+
+    from .metadata import describe
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    ds = ds.copy()
+    ds = describe(ds)
+    own = {k: ds.attrs.pop(k) for k in ("title", "summary") if k in ds.attrs}
     thesis = ds.attrs.pop("thesis_reproduces", "")
-    ds.attrs.update(provenance(experiment, cfg, wall_time, thesis))
+    ds.attrs.update(provenance(experiment, cfg, wall_time, thesis, command))
+    ds.attrs.update(own)
     encoding = {v: {"zlib": True, "complevel": 4} for v in ds.data_vars
                 if np.issubdtype(ds[v].dtype, np.number)}
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f"{path.name}.{_host()}-{os.getpid()}.", suffix=".tmp",
+                               dir=path.parent)
     os.close(fd)
     try:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -110,12 +291,15 @@ def run_experiment(module: str, cfg: dict, output, *, experiment: str, inputs=()
     t0 = time.perf_counter()
     ds = mod.run(cfg, *([list(inputs)] if inputs else []))
     wall = time.perf_counter() - t0
-    return write_netcdf(ds, output, experiment=experiment, cfg=cfg, wall_time=wall)
+    command = f"{shlex.join(sys.argv)}: nlsph.io.run_experiment({module!r}, output={str(output)!r})"
+    return write_netcdf(ds, output, experiment=experiment, cfg=cfg, wall_time=wall,
+                        command=command)
 
 
 def open_result(path):
     """Open a result file fully into memory (figures and tables never keep files open)."""
     import xarray as xr
 
-    with xr.open_dataset(path, engine="netcdf4") as ds:
+    # units "s" must stay plain floats, not timedelta64
+    with xr.open_dataset(path, engine="netcdf4", decode_timedelta=False) as ds:
         return ds.load()

@@ -1,0 +1,154 @@
+"""Self-describing result files: CF/ACDD attributes, long_name and units, umask,
+atomic writes, stale temporary files and the imported-package list."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from nlsph import io, metadata
+
+PROVENANCE = ("experiment", "thesis", "thesis_reproduces", "git_commit", "git_dirty",
+              "config_json", "package_versions", "wall_time_s", "created", "host_cpus")
+CF_ACDD = ("Conventions", "title", "summary", "history", "source", "references",
+           "date_created", "license")
+
+
+def small_dataset() -> xr.Dataset:
+    delta = [0.2, 0.1, 0.05]
+    ds = xr.Dataset(
+        {"error": (("method", "delta"), np.ones((2, 3))),
+         "time_s": (("method", "delta"), np.ones((2, 3))),
+         "n_steps": (("delta",), np.array([10, 20, 40]))},
+        coords={"method": ["proposed", "morris"], "delta": delta,
+                "n_angle": ("n_angle", [0.0, 0.6], {"units": "rad"})})
+    ds.attrs["thesis_reproduces"] = "Prop. 12"
+    return ds
+
+
+@pytest.fixture
+def written(tmp_path) -> Path:
+    return io.write_netcdf(small_dataset(), tmp_path / "ch9" / "demo.nc", experiment="demo",
+                           cfg={"deltas": [0.2, 0.1, 0.05]}, wall_time=1.5, command="pytest")
+
+
+def test_global_attributes(written):
+    ds = io.open_result(written)
+    for key in PROVENANCE + CF_ACDD:
+        assert key in ds.attrs, key
+    assert ds.attrs["Conventions"] == "CF-1.8, ACDD-1.3"
+    assert ds.attrs["license"] == "MIT"
+    assert "Columbia University, 2021" in ds.attrs["references"]
+    assert ds.attrs["git_commit"] in ds.attrs["history"] and "pytest" in ds.attrs["history"]
+    assert ds.attrs["thesis_reproduces"] == "Prop. 12" and "Prop. 12" in ds.attrs["title"]
+    assert ds.attrs["date_created"] == ds.attrs["created"]
+    assert json.loads(ds.attrs["config_json"]) == {"deltas": [0.2, 0.1, 0.05]}
+
+
+def test_every_variable_described(written):
+    ds = io.open_result(written)
+    for name, var in ds.variables.items():
+        assert var.attrs.get("long_name"), name
+        assert var.attrs.get("units"), name
+    assert ds.time_s.attrs["units"] == "s"
+    assert ds.n_angle.attrs["units"] == "rad"
+    assert ds.error.attrs["units"] == "1"
+    assert ds.time_s.dtype == np.float64  # "s" is not decoded to timedelta
+
+
+def test_own_attributes_kept_and_name_as_long_name_replaced():
+    ds = small_dataset()
+    ds.error.attrs["long_name"] = "max |u_h - u|"
+    ds.time_s.attrs["long_name"] = "time_s"
+    out = metadata.describe(ds)
+    assert out.error.attrs["long_name"] == "max |u_h - u|"
+    assert out.time_s.attrs["long_name"] == metadata.DEFAULTS["time_s"][0]
+    assert "units" not in ds.error.attrs  # the input is not modified
+
+
+def test_undescribed_variable_is_an_error(tmp_path):
+    ds = small_dataset().assign(mystery=("delta", np.zeros(3)))
+    assert metadata.missing_metadata(ds) == {"mystery": ["long_name", "units"]}
+    with pytest.raises(ValueError, match="mystery"):
+        io.write_netcdf(ds, tmp_path / "m.nc", experiment="m", cfg={}, wall_time=0.0)
+    assert not list(tmp_path.iterdir())
+    ds["mystery"].attrs.update(long_name="a described quantity", units="1")
+    io.write_netcdf(ds, tmp_path / "m.nc", experiment="m", cfg={}, wall_time=0.0)
+
+
+def test_archived_variable_names_have_defaults():
+    """Every variable and coordinate name of the archive is described somewhere."""
+    repo = Path(__file__).resolve().parents[1]
+    files = sorted((repo / "results").glob("*/*.nc"))
+    if not files:
+        pytest.skip("no archive")
+    for f in files:
+        with xr.open_dataset(f, decode_timedelta=False) as ds:
+            assert metadata.missing_metadata(ds) == {}, f.name
+
+
+@pytest.mark.parametrize("mask", [0o022, 0o077, 0o002])
+def test_umask_respected(tmp_path, mask):
+    old = os.umask(mask)
+    try:
+        p = io.write_netcdf(small_dataset(), tmp_path / "u.nc", experiment="u", cfg={},
+                            wall_time=0.0)
+    finally:
+        os.umask(old)
+    assert p.stat().st_mode & 0o777 == 0o666 & ~mask
+
+
+def test_failed_write_leaves_no_tmp(tmp_path, monkeypatch):
+    def boom(self, *args, **kwargs):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", boom)
+    with pytest.raises(RuntimeError, match="disk full"):
+        io.write_netcdf(small_dataset(), tmp_path / "f.nc", experiment="f", cfg={},
+                        wall_time=0.0)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_remove_stale_tmp(tmp_path):
+    d = tmp_path / "ch2"
+    d.mkdir()
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    host = io._host()
+    killed = d / f"model1_fixed.nc.{host}-{dead.pid}.abc123.tmp"
+    live = d / f"model2_fixed.nc.{host}-{os.getpid()}.def456.tmp"
+    elsewhere = d / "model1_ac.nc.node07-12.ghi789.tmp"
+    old_untagged = d / "model2_ac.nc.jkl012.tmp"
+    keep = d / "model1_fixed.nc"
+    for p in (killed, live, elsewhere, old_untagged, keep):
+        p.write_text("x")
+    hour_ago = time.time() - 3600
+    os.utime(old_untagged, (hour_ago, hour_ago))
+    removed = io.remove_stale_tmp(tmp_path)
+    assert sorted(removed) == sorted([killed, old_untagged])
+    assert live.exists() and elsewhere.exists() and keep.exists()
+    assert io.remove_stale_tmp(tmp_path / "absent") == []
+
+
+def test_package_versions_follow_imports():
+    code = ("import json, sys; from nlsph.io import package_versions as pv; "
+            "a = pv(); import numba; b = pv(); print(json.dumps([a, b]))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    before, after = json.loads(out.splitlines()[-1])
+    assert "numpy" in before and "python" in before
+    assert "numba" not in before
+    assert "numba" in after and "llvmlite" in after
+
+
+def test_package_versions_of_given_modules():
+    out = io.package_versions(["numpy.linalg", "json", "no_such_module"])
+    assert set(out) == {"python", "numpy"}
