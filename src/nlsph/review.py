@@ -1,0 +1,394 @@
+"""Compare two results directories: errors and fitted orders, with stated tolerances.
+
+``python -m nlsph.review A B [--experiments name ...] [--rtol-error X]
+[--atol-error Z] [--atol-order Y]`` compares two ``results/`` folders (a fresh run
+and the archive, or the archives of two commits), each holding
+``<chapter>/<name>.nc`` and ``tables/<name>.csv``:
+
+* per experiment and per **error series** -- every data variable whose name starts
+  with ``error`` -- the largest relative difference
+  ``|a - b| / max(|a|, |b|)`` on the coordinate values both files have (an inner
+  join: the quick config has fewer levels than the paper config);
+* per **rate-table series** -- the rows of ``tables/<name>.csv`` with an
+  ``lsq_order``, grouped by the series columns (:func:`series_columns`) -- the
+  difference of the fitted least-squares orders, where both sides have the same
+  levels (otherwise the fit is over different data and is not compared).
+
+It prints one table (experiment, series, quantity, max difference, tolerance,
+verdict), lists the files present on one side only, and exits with 1 when anything
+disagrees, 0 otherwise.
+
+Default tolerances
+------------------
+``rtol_error = 1e-6`` (with ``atol_error = 1e-13``): the same code and config must
+reproduce an error to the accuracy of its solver, not to the last bit. Everything
+in the pipeline is either a direct computation, reproducible to rounding (1e-15
+relative) up to summation order (threads, BLAS, FFT plans), or the 2D GMRES solves
+stopped at a relative residual of 1e-10, whose solutions differ between two
+rounding histories by far less than 1e-6 of an error that is itself at least 1e-3
+of the solution. 1e-6 is 1e10 machine epsilons of slack for that, and still four
+orders of magnitude below the smallest change a real edit makes (a level, a weight,
+a kernel moves an error by more than its discretization-error estimate, 1e-4 of it
+or more). The absolute floor 1e-13 covers errors at rounding level (spectral
+accuracy reaches 4e-16), whose relative difference is noise.
+
+``atol_order = 1e-4``: the tables store orders with 6 significant digits (5e-6 of
+rounding), and a relative error change of rtol moves a least-squares order over a
+factor 8 in x by about rtol / log(8); 1e-4 sits above both and far below any
+meaningful change (the pass windows are 0.3-0.5 wide).
+
+Verdicts: ``ok``; ``DIFFERS`` (outside the tolerance, a NaN on one side only, or an
+error variable present in one file only) -- these set the exit code; ``not
+compared`` (no common coordinate values, or the rate series' levels differ) and
+``only in A``/``only in B`` for a rate series -- these depend on the configs and
+are listed only. Files on one side only are listed; they are an error only for
+experiments named with ``--experiments``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["RTOL_ERROR", "ATOL_ERROR", "ATOL_ORDER", "Row", "Review", "series_columns",
+           "max_relative_difference", "compare_errors", "compare_rate_tables",
+           "compare_results", "format_review", "main"]
+
+RTOL_ERROR = 1e-6
+ATOL_ERROR = 1e-13
+ATOL_ORDER = 1e-4
+
+#: Columns of a rate table that are per level or per fit, never part of a series key.
+RATE_COLUMNS = ("level", "x_name", "x", "error", "observed_order", "lsq_order",
+                "expected_order", "window_low", "window_high", "pass")
+_SKIP_DIRS = {"tables", "benchmarks", "logs"}
+
+
+@dataclass
+class Row:
+    """One line of a review: what was compared, by how much it differs, the verdict."""
+    experiment: str
+    series: str
+    quantity: str
+    max_difference: float
+    tolerance: str
+    verdict: str
+
+    @property
+    def failed(self) -> bool:
+        return self.verdict.startswith("DIFFERS")
+
+
+@dataclass
+class Review:
+    """The rows of a comparison and the files present on one side only."""
+    a: Path
+    b: Path
+    rows: list[Row] = field(default_factory=list)
+    only_a: list[str] = field(default_factory=list)
+    only_b: list[str] = field(default_factory=list)
+    missing_requested: list[str] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return not self.missing_requested and not any(r.failed for r in self.rows)
+
+
+def series_columns(df: pd.DataFrame) -> list[str]:
+    """The columns that name a series of a rate table.
+
+    :func:`nlsph.rates.series_rows` writes the series keys first, then ``level``;
+    per-level extras (``N``, ``discretization_error``, ...) follow the fit columns.
+    So the series columns are those before ``level`` (or, in a table without
+    ``level``, before ``x_name``/``x``), excluding the standard rate columns.
+    """
+    cols = list(df.columns)
+    for stop in ("level", "x_name", "x"):
+        if stop in cols:
+            return [c for c in cols[:cols.index(stop)] if c not in RATE_COLUMNS]
+    return [c for c in cols if c not in RATE_COLUMNS and not pd.api.types.is_float_dtype(df[c])]
+
+
+def series_label(key: dict) -> str:
+    """``key=value`` pairs joined by commas (``"-"`` for a single-series table)."""
+    return ", ".join(f"{k}={_fmt_key(v)}" for k, v in key.items()) or "-"
+
+
+def _fmt_key(v) -> str:
+    if isinstance(v, float) and v.is_integer():
+        return str(int(v))
+    return str(v)
+
+
+def max_relative_difference(a, b, *, atol: float = 0.0) -> float:
+    """max over entries of ``|a - b| / max(|a|, |b|)``, ignoring entries within ``atol``.
+
+    Parameters
+    ----------
+    a, b : array_like, same shape
+    atol : float, optional
+        Entries with ``|a - b| <= atol`` count as equal (rounding-level values).
+
+    Returns
+    -------
+    float
+        0 for identical arrays (NaN in the same places included), ``inf`` when a
+        NaN stands against a number, NaN for empty arrays.
+
+    Examples
+    --------
+    >>> max_relative_difference([1.0, 2.0], [1.0, 2.2])
+    0.0909...
+    """
+    a, b = np.asarray(a, float).ravel(), np.asarray(b, float).ravel()
+    if a.size == 0:
+        return float("nan")
+    nan_a, nan_b = np.isnan(a), np.isnan(b)
+    if np.any(nan_a != nan_b):
+        return float("inf")
+    keep = ~nan_a
+    a, b = a[keep], b[keep]
+    diff = np.abs(a - b)
+    scale = np.maximum(np.abs(a), np.abs(b))
+    rel = np.where(diff <= atol, 0.0, diff / np.where(scale > 0, scale, 1.0))
+    return float(rel.max()) if rel.size else 0.0
+
+
+def compare_errors(experiment: str, ds_a, ds_b, *, rtol: float = RTOL_ERROR,
+                   atol: float = ATOL_ERROR) -> list[Row]:
+    """Rows for every data variable named ``error*`` of two results of one experiment.
+
+    Parameters
+    ----------
+    experiment : str
+        Name shown in the rows.
+    ds_a, ds_b : xarray.Dataset
+        The two results; each variable is compared on the coordinate values both
+        have (``xarray.align(join="inner")``).
+    rtol, atol : float
+        An entry agrees when ``|a - b| <= atol + rtol max(|a|, |b|)``.
+
+    Returns
+    -------
+    list of Row
+    """
+    import xarray as xr
+
+    names = sorted({str(v) for ds in (ds_a, ds_b) for v in ds.data_vars
+                    if str(v).startswith("error")})
+    tol = f"rtol {rtol:g}"
+    rows = []
+    for name in names:
+        if name not in ds_a.data_vars or name not in ds_b.data_vars:
+            side = "A" if name in ds_a.data_vars else "B"
+            rows.append(Row(experiment, name, "error", float("nan"), tol,
+                            f"DIFFERS (only in {side})"))
+            continue
+        va, vb = ds_a[name], ds_b[name]
+        if not (np.issubdtype(va.dtype, np.number) and np.issubdtype(vb.dtype, np.number)):
+            continue
+        if set(va.dims) != set(vb.dims):
+            rows.append(Row(experiment, name, "error", float("nan"), tol,
+                            "DIFFERS (dimensions differ)"))
+            continue
+        va, vb = xr.align(va, vb.transpose(*va.dims), join="inner")
+        if va.size == 0:
+            rows.append(Row(experiment, name, "error", float("nan"), tol, "not compared"))
+            continue
+        rel = max_relative_difference(va.values, vb.values, atol=atol)
+        rows.append(Row(experiment, name, "error", rel, tol,
+                        "ok" if rel <= rtol else "DIFFERS"))
+    return rows
+
+
+def compare_rate_tables(experiment: str, df_a: pd.DataFrame, df_b: pd.DataFrame, *,
+                        atol: float = ATOL_ORDER) -> list[Row]:
+    """Rows comparing the least-squares orders of every fitted series of two rate tables.
+
+    Parameters
+    ----------
+    experiment : str
+        Table name shown in the rows.
+    df_a, df_b : pandas.DataFrame
+        Rate tables (``tables/<name>.csv``); rows without ``lsq_order`` are ignored.
+    atol : float
+        Orders agree when they differ by at most ``atol``.
+
+    Returns
+    -------
+    list of Row
+        One per series: ``ok``/``DIFFERS`` when both sides fit the same levels (the
+        same x values), ``not compared`` otherwise, ``only in A``/``only in B``
+        when a series exists on one side.
+    """
+    tol = f"atol {atol:g}"
+    fits = []
+    for df in (df_a, df_b):
+        if "lsq_order" not in df.columns:
+            fits.append({})
+            continue
+        df = df[df["lsq_order"].notna()]
+        keys = series_columns(df)
+        groups = {}
+        for key, g in (df.groupby(keys, sort=False, dropna=False) if keys else [((), df)]):
+            key = key if isinstance(key, tuple) else (key,)
+            label = series_label(dict(zip(keys, key)))
+            groups[label] = (np.sort(g["x"].to_numpy(float)), float(g["lsq_order"].iloc[0]))
+        fits.append(groups)
+    fa, fb = fits
+    rows = []
+    for label in list(fa) + [k for k in fb if k not in fa]:
+        if label not in fb or label not in fa:
+            side = "A" if label in fa else "B"
+            rows.append(Row(experiment, label, "lsq_order", float("nan"), tol, f"only in {side}"))
+            continue
+        (xa, oa), (xb, ob) = fa[label], fb[label]
+        if xa.shape != xb.shape or not np.allclose(xa, xb, rtol=1e-9, atol=0):
+            rows.append(Row(experiment, label, "lsq_order", float("nan"), tol,
+                            "not compared (levels differ)"))
+            continue
+        d = abs(oa - ob) if not (np.isnan(oa) and np.isnan(ob)) else 0.0
+        rows.append(Row(experiment, label, "lsq_order", d, tol,
+                        "ok" if d <= atol else "DIFFERS"))
+    return rows
+
+
+def _results(root: Path) -> dict[str, Path]:
+    """experiment name -> ``<chapter>/<name>.nc`` under ``root``."""
+    out = {}
+    for p in sorted(root.glob("*/*.nc")):
+        if p.parent.name not in _SKIP_DIRS:
+            out[p.relative_to(root).as_posix()] = p
+    return out
+
+
+def _tables(root: Path) -> dict[str, Path]:
+    return {f"tables/{p.name}": p for p in sorted((root / "tables").glob("*.csv"))}
+
+
+def _config_note(ds_a, ds_b) -> str | None:
+    """Names of the config keys that differ, when the two runs had different configs."""
+    try:
+        ca, cb = (json.loads(d.attrs.get("config_json", "{}")) for d in (ds_a, ds_b))
+    except (TypeError, ValueError):
+        return None
+    if ca == cb:
+        return None
+    keys = sorted(k for k in set(ca) | set(cb) if ca.get(k) != cb.get(k))
+    return ", ".join(keys)
+
+
+def compare_results(a, b, experiments=None, *, rtol_error: float = RTOL_ERROR,
+                    atol_error: float = ATOL_ERROR, atol_order: float = ATOL_ORDER) -> Review:
+    """Compare two results directories (see the module docstring for what and how).
+
+    Parameters
+    ----------
+    a, b : path
+        ``results/`` folders with ``<chapter>/<name>.nc`` and ``tables/<name>.csv``.
+    experiments : iterable of str, optional
+        Restrict to these experiment (and table) names; all by default.
+    rtol_error, atol_error, atol_order : float
+        Tolerances (defaults :data:`RTOL_ERROR`, :data:`ATOL_ERROR`, :data:`ATOL_ORDER`).
+
+    Returns
+    -------
+    Review
+        ``review.ok`` is False when anything disagrees.
+
+    Examples
+    --------
+    >>> review = compare_results("build/quick/results", "results")  # doctest: +SKIP
+    >>> print(format_review(review))  # doctest: +SKIP
+    """
+    from .io import open_result
+
+    a, b = Path(a), Path(b)
+    for root in (a, b):
+        if not root.is_dir():
+            raise ValueError(f"results directory {root} does not exist")
+    wanted = None if experiments is None else set(experiments)
+    review = Review(a, b)
+    for find, compare in ((_results, "nc"), (_tables, "csv")):
+        fa, fb = find(a), find(b)
+        if wanted is not None:
+            fa = {k: v for k, v in fa.items() if Path(k).stem in wanted}
+            fb = {k: v for k, v in fb.items() if Path(k).stem in wanted}
+        review.only_a += [k for k in fa if k not in fb]
+        review.only_b += [k for k in fb if k not in fa]
+        for key in sorted(set(fa) & set(fb)):
+            name = Path(key).stem
+            if compare == "nc":
+                ds_a, ds_b = open_result(fa[key]), open_result(fb[key])
+                note = _config_note(ds_a, ds_b)
+                if note:
+                    review.rows.append(Row(name, "-", "config", float("nan"), "-",
+                                           f"differs: {note}"))
+                review.rows += compare_errors(name, ds_a, ds_b, rtol=rtol_error, atol=atol_error)
+            else:
+                df_a, df_b = pd.read_csv(fa[key]), pd.read_csv(fb[key])
+                review.rows += compare_rate_tables(name, df_a, df_b, atol=atol_order)
+    if wanted is not None:
+        have = {Path(k).stem for k in _results(a)} & {Path(k).stem for k in _results(b)}
+        have |= {Path(k).stem for k in _tables(a)} & {Path(k).stem for k in _tables(b)}
+        review.missing_requested = sorted(wanted - have)
+    return review
+
+
+def format_review(review: Review) -> str:
+    """The review as a plain-text table, followed by the one-sided files and a verdict."""
+    head = ("experiment", "series", "quantity", "max difference", "tolerance", "verdict")
+    body = [(r.experiment, r.series, r.quantity,
+             "" if np.isnan(r.max_difference) else f"{r.max_difference:.3g}",
+             r.tolerance, r.verdict) for r in review.rows]
+    widths = [max([len(h)] + [len(row[i]) for row in body]) for i, h in enumerate(head)]
+    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
+    lines = [f"A = {review.a}", f"B = {review.b}", "", fmt.format(*head),
+             fmt.format(*("-" * w for w in widths))]
+    lines += [fmt.format(*row).rstrip() for row in body]
+    for side, files in (("A", review.only_a), ("B", review.only_b)):
+        if files:
+            lines += ["", f"only in {side}: " + ", ".join(files)]
+    if review.missing_requested:
+        lines += ["", "requested but not on both sides: " + ", ".join(review.missing_requested)]
+    n_bad = sum(r.failed for r in review.rows)
+    lines += ["", "AGREE" if review.ok else
+              f"DISAGREE: {n_bad} of {len(review.rows)} comparisons"
+              + (f", {len(review.missing_requested)} requested experiments missing"
+                 if review.missing_requested else "")]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    """Command line: print the review of two results directories; 1 if they disagree."""
+    parser = argparse.ArgumentParser(
+        prog="python -m nlsph.review",
+        description="Compare the errors and fitted orders of two results directories.")
+    parser.add_argument("a", type=Path, help="results directory A (e.g. a fresh run)")
+    parser.add_argument("b", type=Path, help="results directory B (e.g. the archive)")
+    parser.add_argument("--experiments", nargs="+", metavar="NAME",
+                        help="compare only these experiments / tables")
+    parser.add_argument("--rtol-error", type=float, default=RTOL_ERROR,
+                        help=f"relative tolerance on errors (default {RTOL_ERROR:g})")
+    parser.add_argument("--atol-error", type=float, default=ATOL_ERROR,
+                        help=f"absolute floor on errors (default {ATOL_ERROR:g})")
+    parser.add_argument("--atol-order", type=float, default=ATOL_ORDER,
+                        help=f"absolute tolerance on fitted orders (default {ATOL_ORDER:g})")
+    args = parser.parse_args(argv)
+    try:
+        review = compare_results(args.a, args.b, args.experiments, rtol_error=args.rtol_error,
+                                 atol_error=args.atol_error, atol_order=args.atol_order)
+    except ValueError as exc:
+        parser.error(str(exc))
+    print(format_review(review))
+    return 0 if review.ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,143 @@
+"""Archive comparison (nlsph.review) on small synthetic results directories."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+
+from nlsph import review
+from nlsph.rates import series_rows
+
+
+def make_results(root, *, deltas=(0.2, 0.1, 0.05, 0.025), scale=1.0, order_shift=0.0,
+                 extra=None):
+    """results/ch9/demo.nc and results/tables/demo.csv: error = C delta^2 per method."""
+    deltas = np.asarray(deltas)
+    methods = ["proposed", "morris"]
+    err = np.array([[3.0], [0.5]]) * deltas ** (2 + order_shift) * scale
+    ds = xr.Dataset({"error": (("method", "delta"), err),
+                     "error_coarse": (("method", "delta"), 2 * err),
+                     "time_s": (("method", "delta"), np.random.rand(2, deltas.size))},
+                    coords={"method": methods, "delta": deltas})
+    if extra:
+        ds = ds.assign(**extra)
+    (root / "ch9").mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(root / "ch9" / "demo.nc")
+    rows = []
+    for i, m in enumerate(methods):
+        rows += series_rows({"method": m}, deltas, err[i], 2, (1.7, 2.3), "delta")
+    df = pd.DataFrame(rows)
+    df["time_s"] = 1.0
+    (root / "tables").mkdir(exist_ok=True)
+    df.to_csv(root / "tables" / "demo.csv", index=False, float_format="%.6g")
+    return root
+
+
+@pytest.fixture
+def archive(tmp_path):
+    return make_results(tmp_path / "A")
+
+
+def verdicts(rev):
+    return {(r.experiment, r.series, r.quantity): r.verdict for r in rev.rows}
+
+
+def test_identical_directories_agree(archive, capsys):
+    assert review.main([str(archive), str(archive)]) == 0
+    out = capsys.readouterr().out
+    assert "AGREE" in out and "DIFFERS" not in out
+    for col in ("experiment", "series", "quantity", "max difference", "tolerance", "verdict"):
+        assert col in out
+
+
+def test_rounding_level_changes_agree(archive, tmp_path):
+    b = make_results(tmp_path / "B", scale=1 + 1e-9)
+    rev = review.compare_results(archive, b)
+    assert rev.ok
+    v = verdicts(rev)
+    assert v[("demo", "error", "error")] == "ok"
+    assert v[("demo", "method=proposed", "lsq_order")] == "ok"
+
+
+def test_changed_errors_disagree(archive, tmp_path, capsys):
+    b = make_results(tmp_path / "B", scale=1 + 1e-4)
+    assert review.main([str(archive), str(b)]) == 1
+    out = capsys.readouterr().out
+    assert "DISAGREE" in out
+    line = next(ln for ln in out.splitlines() if ln.startswith("demo") and " error " in ln)
+    assert "DIFFERS" in line and "0.0001" in line
+    # the same order: the fitted orders agree
+    assert verdicts(review.compare_results(archive, b))[("demo", "method=morris", "lsq_order")] == "ok"
+    # a looser tolerance accepts it
+    assert review.main([str(archive), str(b), "--rtol-error", "1e-3"]) == 0
+
+
+def test_changed_order_disagrees(archive, tmp_path):
+    b = make_results(tmp_path / "B", order_shift=0.01)
+    v = verdicts(review.compare_results(archive, b))
+    assert v[("demo", "method=proposed", "lsq_order")] == "DIFFERS"
+    assert v[("demo", "error", "error")] == "DIFFERS"
+    rev = review.compare_results(archive, b, rtol_error=1.0, atol_order=0.1)
+    assert rev.ok
+
+
+def test_fewer_levels_compared_on_common_levels(archive, tmp_path):
+    """The quick config has fewer levels: errors compared there, orders not compared."""
+    quick = make_results(tmp_path / "Q", deltas=(0.1, 0.05, 0.025))
+    rev = review.compare_results(quick, archive)
+    v = verdicts(rev)
+    assert v[("demo", "error", "error")] == "ok"
+    assert v[("demo", "method=proposed", "lsq_order")] == "not compared (levels differ)"
+    assert rev.ok
+    wrong = make_results(tmp_path / "W", deltas=(0.1, 0.05, 0.025), scale=1.01)
+    assert not review.compare_results(wrong, archive).ok
+
+
+def test_nan_against_number_disagrees():
+    assert review.max_relative_difference([1.0, np.nan], [1.0, np.nan]) == 0.0
+    assert review.max_relative_difference([1.0, np.nan], [1.0, 2.0]) == np.inf
+    assert review.max_relative_difference([0.0, 1e-17], [0.0, 3e-17], atol=1e-13) == 0.0
+
+
+def test_missing_files_listed(archive, tmp_path, capsys):
+    b = make_results(tmp_path / "B")
+    (b / "tables" / "demo.csv").unlink()
+    (b / "ch9" / "other.nc").write_bytes((archive / "ch9" / "demo.nc").read_bytes())
+    rev = review.compare_results(archive, b)
+    assert rev.only_a == ["tables/demo.csv"] and rev.only_b == ["ch9/other.nc"]
+    assert rev.ok  # listed, not a disagreement
+    assert review.main([str(archive), str(b)]) == 0
+    out = capsys.readouterr().out
+    assert "only in A: tables/demo.csv" in out and "only in B: ch9/other.nc" in out
+    # an experiment asked for by name must be on both sides
+    assert review.main([str(archive), str(b), "--experiments", "other"]) == 1
+
+
+def test_experiments_filter(archive, tmp_path):
+    b = make_results(tmp_path / "B", scale=2.0)
+    (b / "ch9" / "demo.nc").rename(b / "ch9" / "demo2.nc")
+    make_results(tmp_path / "C")
+    rev = review.compare_results(archive, b, experiments=["demo"])
+    assert {r.experiment for r in rev.rows} == {"demo"}
+    assert [r.quantity for r in rev.rows] == ["lsq_order", "lsq_order"]
+
+
+def test_variable_on_one_side_disagrees(archive, tmp_path):
+    b = make_results(tmp_path / "B", extra={"error_extra": ("delta", np.ones(4))})
+    v = verdicts(review.compare_results(archive, b))
+    assert v[("demo", "error_extra", "error")] == "DIFFERS (only in B)"
+
+
+def test_series_columns():
+    df = pd.DataFrame(columns=["path", "scheme", "level", "x_name", "x", "error",
+                               "observed_order", "lsq_order", "expected_order", "window_low",
+                               "window_high", "pass", "N"])
+    assert review.series_columns(df) == ["path", "scheme"]
+
+
+def test_missing_directory_is_a_usage_error(archive, tmp_path):
+    with pytest.raises(SystemExit) as exc:
+        review.main([str(archive), str(tmp_path / "nope")])
+    assert exc.value.code == 2
