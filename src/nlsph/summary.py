@@ -1,0 +1,303 @@
+"""The generated summary of every fitted series, and the README blocks made from it.
+
+``python -m nlsph.summary [RESULTS]`` reads every rate table
+``RESULTS/tables/<name>.csv`` that has an ``lsq_order`` column and writes
+``RESULTS/summary.csv`` and ``RESULTS/summary.md``: one row per fitted series
+(chapter, experiment, series, thesis claim, expected order, observed order over all
+levels and over the finest three, window, verdict, wall time).
+
+The README quotes results only through generated blocks,
+``<!-- BEGIN generated:NAME -->`` ... ``<!-- END generated:NAME -->``, rewritten by
+``workflow/scripts/update_readme.py`` from the results (:func:`update_blocks`;
+the block names are in :func:`render_block`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .rates import lsq_order
+from .review import series_columns, series_label
+
+__all__ = ["COLUMNS", "fitted_series", "build_summary", "write_summary", "summary_markdown",
+           "at_a_glance", "render_block", "update_blocks", "main"]
+
+#: Columns of summary.csv, in order.
+COLUMNS = ("chapter", "experiment", "series", "claim", "expected_order", "order_all",
+           "order_finest3", "n_levels", "window", "verdict", "wall_time_s")
+_SKIP_DIRS = {"tables", "benchmarks", "logs"}
+BLOCK_RE = re.compile(r"(<!-- BEGIN generated:(?P<name>[\w.-]+) -->\n)(?P<body>.*?)"
+                      r"(<!-- END generated:(?P=name) -->)", re.S)
+
+
+def _verdict(value) -> str:
+    if isinstance(value, (bool, np.bool_)):
+        return "pass" if value else "FAIL"
+    text = str(value).strip()
+    return {"True": "pass", "False": "FAIL"}.get(text, text or "-")
+
+
+def _window(low, high) -> str:
+    if pd.isna(low) or pd.isna(high):
+        return "-"
+    return f"[{low:g}, {high:g}]"
+
+
+def _title(md_path: Path) -> str:
+    """The table's title: the first line ``# ...`` of its Markdown copy."""
+    try:
+        first = md_path.read_text().splitlines()[0]
+    except (OSError, IndexError):
+        return ""
+    return first[1:].strip() if first.startswith("#") else ""
+
+
+def _chapters(results: Path) -> dict[str, tuple[str, Path]]:
+    """experiment -> (chapter, path of its netCDF result)."""
+    return {p.stem: (p.parent.name, p) for p in sorted(results.glob("*/*.nc"))
+            if p.parent.name not in _SKIP_DIRS}
+
+
+def _wall_time(path: Path | None) -> float:
+    if path is None:
+        return float("nan")
+    try:
+        import netCDF4
+
+        with netCDF4.Dataset(path, "r") as nc:
+            return float(nc.getncattr("wall_time_s"))
+    except (OSError, RuntimeError, AttributeError, ValueError):
+        return float("nan")
+
+
+def fitted_series(table: pd.DataFrame) -> list[dict]:
+    """The fitted series of one rate table (rows with an ``lsq_order``).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A rate table (:func:`nlsph.rates.series_rows` rows).
+
+    Returns
+    -------
+    list of dict
+        Per series, in table order: ``series`` (``key=value, ...``),
+        ``expected_order``, ``order_all`` (the table's least-squares order over the
+        series' levels), ``order_finest3`` (least squares over the three finest
+        levels, from the table's ``x`` and ``error``; NaN with fewer than three),
+        ``n_levels``, ``window`` and ``verdict`` (``pass``/``FAIL``, or the table's
+        own word, e.g. ``as measured``).
+    """
+    if "lsq_order" not in table.columns:
+        return []
+    df = table[table["lsq_order"].notna()]
+    keys = series_columns(df)
+    groups = df.groupby(keys, sort=False, dropna=False) if keys else [((), df)]
+    out = []
+    for key, g in groups:
+        key = key if isinstance(key, tuple) else (key,)
+        g = g.sort_values("level") if "level" in g.columns else g
+        x, err = g["x"].to_numpy(float), g["error"].to_numpy(float)
+        fine = float(lsq_order(x[-3:], err[-3:])) if len(x) >= 3 else float("nan")
+        first = g.iloc[0]
+        out.append({
+            "series": series_label(dict(zip(keys, key))),
+            "expected_order": float(first.get("expected_order", np.nan)),
+            "order_all": float(first["lsq_order"]),
+            "order_finest3": fine,
+            "n_levels": len(g),
+            "window": _window(first.get("window_low", np.nan), first.get("window_high", np.nan)),
+            "verdict": _verdict(first.get("pass", "")),
+        })
+    return out
+
+
+def build_summary(results) -> pd.DataFrame:
+    """One row per fitted series of every rate table under ``results/tables``.
+
+    Parameters
+    ----------
+    results : path
+        A results directory with ``tables/<name>.csv`` (and ``.md``) and
+        ``<chapter>/<name>.nc``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`COLUMNS`. ``chapter`` and ``wall_time_s`` (the
+        ``wall_time_s`` attribute) come from ``<chapter>/<experiment>.nc`` when it
+        exists (empty and NaN otherwise); ``claim`` is the table's title.
+
+    Examples
+    --------
+    >>> build_summary("results").query("verdict == 'FAIL'")  # doctest: +SKIP
+    """
+    results = Path(results)
+    if not (results / "tables").is_dir():
+        raise ValueError(f"{results}/tables does not exist")
+    where = _chapters(results)
+    rows = []
+    for csv in sorted((results / "tables").glob("*.csv")):
+        table = pd.read_csv(csv)
+        series = fitted_series(table)
+        if not series:
+            continue
+        chapter, nc = where.get(csv.stem, ("", None))
+        claim, wall = _title(csv.with_suffix(".md")), _wall_time(nc)
+        rows += [{"chapter": chapter, "experiment": csv.stem, "claim": claim,
+                  "wall_time_s": wall, **s} for s in series]
+    df = pd.DataFrame(rows, columns=list(COLUMNS))
+    if len(df):
+        df["_order"] = df["chapter"].map(lambda c: (c == "", c))
+        df = df.sort_values(["_order", "experiment"], kind="stable").drop(columns="_order")
+    return df.reset_index(drop=True)
+
+
+def _f(v, spec: str) -> str:
+    return "" if v is None or (isinstance(v, float) and np.isnan(v)) else format(v, spec)
+
+
+def summary_markdown(df: pd.DataFrame) -> str:
+    """summary.md: the title and one Markdown table row per fitted series."""
+    head = ["chapter", "experiment", "series", "claim", "expected", "order (all)",
+            "order (finest 3)", "window", "verdict", "wall time (s)"]
+    lines = ["# Fitted convergence orders of every series (generated from results/tables)", "",
+             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in df.itertuples(index=False):
+        cells = [r.chapter, r.experiment, r.series, r.claim, _f(r.expected_order, "g"),
+                 _f(r.order_all, ".3f"), _f(r.order_finest3, ".3f"), r.window, r.verdict,
+                 _f(r.wall_time_s, ".3g")]
+        lines.append("| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def write_summary(results, csv=None, md=None) -> tuple[Path, Path]:
+    """Write ``summary.csv`` and ``summary.md`` (default: in ``results``); return both paths."""
+    results = Path(results)
+    df = build_summary(results)
+    csv = Path(csv) if csv is not None else results / "summary.csv"
+    md = Path(md) if md is not None else results / "summary.md"
+    csv.parent.mkdir(parents=True, exist_ok=True)
+    df.to_csv(csv, index=False, float_format="%.6g")
+    md.write_text(summary_markdown(df))
+    return csv, md
+
+
+def _range(values, spec: str = ".2f") -> str:
+    v = np.asarray([x for x in values if not pd.isna(x)], float)
+    if v.size == 0:
+        return "-"
+    lo, hi = format(v.min(), spec), format(v.max(), spec)
+    if lo == hi:
+        return lo
+    return f"{lo} to {hi}" if v.min() < 0 else f"{lo}–{hi}"
+
+
+def at_a_glance(df: pd.DataFrame) -> str:
+    """A compact Markdown table, one row per experiment: claim, expected and observed
+    order ranges, verdicts and wall time."""
+    head = ["chapter", "experiment", "thesis claim", "expected", "observed (all levels)",
+            "observed (finest 3)", "verdict", "wall time"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for (chapter, experiment), g in df.groupby(["chapter", "experiment"], sort=False):
+        verdicts = g["verdict"].value_counts()
+        n = len(g)
+        if verdicts.get("pass", 0) == n:
+            verdict = f"all {n} pass" if n > 1 else "pass"
+        else:
+            verdict = ", ".join(f"{c} {k}" for k, c in verdicts.items()) + f" (of {n})"
+        wall = g["wall_time_s"].iloc[0]
+        cells = [chapter, f"`{experiment}`", g["claim"].iloc[0],
+                 _range(g["expected_order"], "g"), _range(g["order_all"]),
+                 _range(g["order_finest3"]), verdict,
+                 "" if pd.isna(wall) else f"{wall:.3g} s"]
+        lines.append("| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _load_summary(results: Path) -> pd.DataFrame:
+    path = results / "summary.csv"
+    if path.exists():
+        df = pd.read_csv(path, keep_default_na=False, na_values=[""])
+        for col in ("chapter", "series", "claim", "window", "verdict"):
+            df[col] = df[col].fillna("").astype(str)
+        return df
+    return build_summary(results)
+
+
+def render_block(name: str, results) -> str:
+    """The text of the generated README block ``name``.
+
+    Parameters
+    ----------
+    name : str
+        ``results-at-a-glance`` (:func:`at_a_glance` of ``summary.csv``),
+        ``series-<experiment>`` (that experiment's rows of the summary) or
+        ``wall-times`` (wall time of every experiment, from the result files).
+    results : path
+        The results directory (``summary.csv`` is built if absent).
+
+    Returns
+    -------
+    str
+        Markdown ending in a newline.
+
+    Raises
+    ------
+    ValueError
+        For an unknown block name or an experiment without fitted series.
+    """
+    results = Path(results)
+    if name == "results-at-a-glance":
+        return at_a_glance(_load_summary(results))
+    if name.startswith("series-"):
+        experiment = name[len("series-"):]
+        df = _load_summary(results)
+        df = df[df["experiment"] == experiment]
+        if df.empty:
+            raise ValueError(f"README block {name}: no fitted series of {experiment!r}")
+        return "\n".join(summary_markdown(df).splitlines()[2:]) + "\n"
+    if name == "wall-times":
+        lines = ["| chapter | experiment | wall time (s) |", "|---|---|---|"]
+        for experiment, (chapter, nc) in sorted(_chapters(results).items(),
+                                                key=lambda kv: (kv[1][0], kv[0])):
+            lines.append(f"| {chapter} | `{experiment}` | {_f(_wall_time(nc), '.3g')} |")
+        return "\n".join(lines) + "\n"
+    raise ValueError(f"unknown README block {name!r} (known: results-at-a-glance, "
+                     "series-<experiment>, wall-times)")
+
+
+def update_blocks(text: str, results) -> str:
+    """Return ``text`` with every generated block rewritten from ``results``.
+
+    Unmatched ``BEGIN``/``END`` markers are an error (``ValueError``), so a typo in
+    a marker cannot silently freeze a block.
+    """
+    begins = re.findall(r"<!-- BEGIN generated:([\w.-]+) -->", text)
+    ends = re.findall(r"<!-- END generated:([\w.-]+) -->", text)
+    found = [m["name"] for m in BLOCK_RE.finditer(text)]
+    if sorted(begins) != sorted(found) or sorted(ends) != sorted(found):
+        raise ValueError(f"unmatched generated-block markers: BEGIN {begins}, END {ends}")
+    return BLOCK_RE.sub(lambda m: m.group(1) + render_block(m["name"], results) + m.group(4),
+                        text)
+
+
+def main(argv=None) -> int:
+    """Command line: write RESULTS/summary.csv and RESULTS/summary.md."""
+    parser = argparse.ArgumentParser(prog="python -m nlsph.summary",
+                                     description="Summary of every fitted series.")
+    parser.add_argument("results", nargs="?", default="results", type=Path)
+    args = parser.parse_args(argv)
+    for path in write_summary(args.results):
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,132 @@
+"""Generated summary (nlsph.summary) and README blocks (workflow/scripts/update_readme.py)
+on small synthetic results."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+
+from nlsph import io, summary
+from nlsph.rates import series_rows, write_table
+
+REPO = Path(__file__).resolve().parents[1]
+SCRIPT = REPO / "workflow" / "scripts" / "update_readme.py"
+
+
+@pytest.fixture
+def results(tmp_path) -> Path:
+    root = tmp_path / "results"
+    deltas = np.array([0.2, 0.1, 0.05, 0.025])
+    # order 2 at the coarse levels, order 1 on the finest three: lsq ~1.3, finest 3 = 1
+    bent = np.array([0.4, 0.1, 0.05, 0.025])
+    rows = (series_rows({"method": "proposed", "kernel": "constant"}, deltas, 3 * deltas**2,
+                        2, (1.85, 2.15), "delta")
+            + series_rows({"method": "constant", "kernel": "constant"}, deltas, bent,
+                          1, (0.9, 1.2), "delta"))
+    df = pd.DataFrame(rows)
+    df["time_s"] = 0.5
+    write_table(df, root / "tables" / "demo_rates.csv", root / "tables" / "demo_rates.md",
+                title="Prop 99: demo orders")
+    ds = xr.Dataset({"error": (("delta",), deltas)}, {"delta": deltas})
+    io.write_netcdf(ds, root / "ch9" / "demo_rates.nc", experiment="demo_rates", cfg={},
+                    wall_time=12.5)
+    # a table without a result file, and one without fitted orders
+    two = pd.DataFrame(series_rows({"path": "4h"}, [0.1, 0.05], [0.2, 0.1], 1, (0.8, 1.2), "h"))
+    write_table(two, root / "tables" / "orphan.csv", root / "tables" / "orphan.md",
+                title="Orphan claim")
+    pd.DataFrame({"delta": [0.1], "value": [1.0]}).to_csv(root / "tables" / "plain.csv",
+                                                          index=False)
+    return root
+
+
+def test_build_summary(results):
+    df = summary.build_summary(results)
+    assert list(df.columns) == list(summary.COLUMNS)
+    assert list(df["experiment"]) == ["demo_rates", "demo_rates", "orphan"]
+    p, c, o = (df.iloc[i] for i in range(3))
+    assert p["chapter"] == "ch9" and p["claim"] == "Prop 99: demo orders"
+    assert p["series"] == "method=proposed, kernel=constant"
+    assert p["order_all"] == pytest.approx(2.0) and p["order_finest3"] == pytest.approx(2.0)
+    assert p["verdict"] == "pass" and p["window"] == "[1.85, 2.15]"
+    assert p["wall_time_s"] == pytest.approx(12.5) and p["n_levels"] == 4
+    assert c["order_finest3"] == pytest.approx(1.0)
+    assert c["order_all"] > 1.2 and c["verdict"] == "FAIL"
+    assert o["chapter"] == "" and np.isnan(o["wall_time_s"]) and np.isnan(o["order_finest3"])
+
+
+def test_write_summary(results):
+    csv, md = summary.write_summary(results)
+    assert csv == results / "summary.csv" and md == results / "summary.md"
+    back = pd.read_csv(csv)
+    assert len(back) == 3 and set(back["verdict"]) == {"pass", "FAIL"}
+    text = md.read_text()
+    assert text.startswith("# ") and text.count("\n| ch9 |") == 2
+    assert "| FAIL |" in text and "Prop 99: demo orders" in text
+
+
+def test_at_a_glance(results):
+    text = summary.at_a_glance(summary.build_summary(results))
+    lines = text.splitlines()
+    assert len(lines) == 4  # header, rule, one row per experiment
+    row = next(ln for ln in lines if "demo_rates" in ln)
+    assert "1 pass, 1 FAIL (of 2)" in row and "12.5 s" in row and "1–2" in row
+
+
+README = """# Title
+
+intro, not generated
+<!-- BEGIN generated:results-at-a-glance -->
+stale text
+<!-- END generated:results-at-a-glance -->
+middle
+<!-- BEGIN generated:series-orphan -->
+<!-- END generated:series-orphan -->
+end
+"""
+
+
+def test_update_blocks(results):
+    summary.write_summary(results)
+    new = summary.update_blocks(README, results)
+    assert "stale text" not in new and "`demo_rates`" in new
+    assert new.startswith("# Title\n\nintro, not generated\n<!-- BEGIN generated:results")
+    assert "middle\n" in new and new.endswith("<!-- END generated:series-orphan -->\nend\n")
+    assert "| path=4h |" in new.split("series-orphan")[1]
+    assert summary.update_blocks(new, results) == new  # idempotent
+
+
+def test_bad_markers(results):
+    with pytest.raises(ValueError, match="unmatched"):
+        summary.update_blocks("<!-- BEGIN generated:results-at-a-glance -->\n", results)
+    with pytest.raises(ValueError, match="unknown README block"):
+        summary.update_blocks("<!-- BEGIN generated:nope -->\n<!-- END generated:nope -->",
+                              results)
+
+
+def run_script(*args):
+    return subprocess.run([sys.executable, str(SCRIPT), *map(str, args)], capture_output=True,
+                          text=True)
+
+
+def test_update_readme_script_check(results, tmp_path):
+    summary.write_summary(results)
+    readme = tmp_path / "README.md"
+    readme.write_text(README)
+    out = run_script("--readme", readme, "--results", results, "--check")
+    assert out.returncode == 1 and "stale text" in out.stdout
+    assert readme.read_text() == README  # --check writes nothing
+    assert run_script("--readme", readme, "--results", results).returncode == 0
+    assert "stale text" not in readme.read_text()
+    assert run_script("--readme", readme, "--results", results, "--check").returncode == 0
+
+
+def test_repository_readme_matches_archive():
+    """The README's generated blocks agree with the archived results."""
+    out = run_script("--readme", REPO / "README.md", "--results", REPO / "results", "--check")
+    assert out.returncode == 0, out.stdout + out.stderr
