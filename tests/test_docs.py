@@ -29,7 +29,7 @@ def test_workflow_page_renders_cleanly():
     text = (REPO / "workflow" / "report" / "workflow.rst").read_text()
     assert not re.search(r"\{[{%#]", text)  # the report renders it through Jinja first
     warnings = io.StringIO()
-    publish_parts(text, writer_name="html",
+    publish_parts(text, writer="html",
                   settings_overrides={"warning_stream": warnings, "report_level": 2})
     assert warnings.getvalue() == ""
     assert "Readings of the thesis" in text
