@@ -152,3 +152,12 @@ def test_package_versions_follow_imports():
 def test_package_versions_of_given_modules():
     out = io.package_versions(["numpy.linalg", "json", "no_such_module"])
     assert set(out) == {"python", "numpy"}
+
+
+def test_code_hash_recorded(tmp_path):
+    p = io.write_netcdf(small_dataset(), tmp_path / "h.nc", experiment="h", cfg={},
+                        wall_time=0.0, code_hash="0123abcd")
+    assert io.open_result(p).attrs["code_hash"] == "0123abcd"
+    q = io.write_netcdf(small_dataset(), tmp_path / "n.nc", experiment="n", cfg={},
+                        wall_time=0.0)
+    assert "code_hash" not in io.open_result(q).attrs

@@ -26,7 +26,9 @@ def _write(root: Path, chapter: str, name: str, **attrs) -> Path:
 def test_manifest_rows_and_file(tmp_path):
     results = tmp_path / "results"
     a = _write(results, "ch2", "model1_fixed")
-    _write(results, "ch4", "dirichlet_2d", code_hash="abc123")
+    io.write_netcdf(xr.Dataset({"error": ("delta", [0.1])}, {"delta": [0.1]}),
+                    results / "ch4" / "dirichlet_2d.nc", experiment="dirichlet_2d", cfg={},
+                    wall_time=0.1, code_hash="abc123")
     (results / "ch3").mkdir()
     (results / "ch3" / "broken.nc").write_bytes(b"not a netCDF file")
     (results / "tables").mkdir()

@@ -225,7 +225,7 @@ def _jsonable(obj):
 
 
 def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
-                 command: str | None = None) -> Path:
+                 command: str | None = None, code_hash: str | None = None) -> Path:
     """Write ``ds`` with provenance to ``path`` atomically (temporary name, then rename).
 
     Parameters
@@ -237,6 +237,9 @@ def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
         Target file; its directory is created.
     experiment, cfg, wall_time, command
         Recorded as provenance (:func:`provenance`).
+    code_hash : str, optional
+        Hash of the code that produced the numbers, recorded as the attribute
+        ``code_hash`` (read by :mod:`nlsph.manifest` to find stale files).
 
     Returns
     -------
@@ -267,6 +270,8 @@ def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
     thesis = ds.attrs.pop("thesis_reproduces", "")
     ds.attrs.update(provenance(experiment, cfg, wall_time, thesis, command))
     ds.attrs.update(own)
+    if code_hash is not None:
+        ds.attrs["code_hash"] = str(code_hash)
     encoding = {v: {"zlib": True, "complevel": 4} for v in ds.data_vars
                 if np.issubdtype(ds[v].dtype, np.number)}
     fd, tmp = tempfile.mkstemp(prefix=f"{path.name}.{_host()}-{os.getpid()}.", suffix=".tmp",
@@ -282,10 +287,12 @@ def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
     return path
 
 
-def run_experiment(module: str, cfg: dict, output, *, experiment: str, inputs=()) -> Path:
+def run_experiment(module: str, cfg: dict, output, *, experiment: str, inputs=(),
+                   code_hash: str | None = None) -> Path:
     """Import ``module``, call ``run(cfg[, inputs])`` and write the Dataset atomically.
 
-    This is the single entry point behind every experiment rule.
+    This is the single entry point behind every experiment rule; ``code_hash``, when
+    given, is recorded in the file (:func:`write_netcdf`).
     """
     mod = importlib.import_module(module)
     t0 = time.perf_counter()
@@ -293,7 +300,7 @@ def run_experiment(module: str, cfg: dict, output, *, experiment: str, inputs=()
     wall = time.perf_counter() - t0
     command = f"{shlex.join(sys.argv)}: nlsph.io.run_experiment({module!r}, output={str(output)!r})"
     return write_netcdf(ds, output, experiment=experiment, cfg=cfg, wall_time=wall,
-                        command=command)
+                        command=command, code_hash=code_hash)
 
 
 def open_result(path):
