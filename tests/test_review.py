@@ -141,3 +141,45 @@ def test_missing_directory_is_a_usage_error(archive, tmp_path):
     with pytest.raises(SystemExit) as exc:
         review.main([str(archive), str(tmp_path / "nope")])
     assert exc.value.code == 2
+
+
+def test_error_names():
+    assert review.is_error_name("error") and review.is_error_name("error_level")
+    assert review.is_error_name("p_error") and review.is_error_name("discretization_error")
+    assert not review.is_error_name("time_s") and not review.is_error_name("route_difference")
+
+
+def test_suffix_error_variables_compared(archive, tmp_path):
+    b = make_results(tmp_path / "B", extra={"p_error": ("delta", np.ones(4))})
+    a = make_results(tmp_path / "A2", extra={"p_error": ("delta", 1.1 * np.ones(4))})
+    v = verdicts(review.compare_results(a, b))
+    assert v[("demo", "p_error", "error")] == "DIFFERS"
+
+
+def test_config_difference_named(tmp_path):
+    a = make_results(tmp_path / "A")
+    b = make_results(tmp_path / "B", scale=1.5)
+    for root, h in ((a, 4), (b, 8)):
+        with xr.open_dataset(root / "ch9" / "demo.nc") as f:
+            ds = f.load()
+        ds.attrs["config_json"] = f'{{"h_ratio": {h}, "deltas": [0.2]}}'
+        ds.to_netcdf(root / "ch9" / "demo.nc")
+    v = verdicts(review.compare_results(a, b))
+    assert v[("demo", "error", "error")] == "DIFFERS; config differs: h_ratio"
+
+
+def test_uncompared_rows_counted_unless_all(archive, tmp_path, capsys):
+    quick = make_results(tmp_path / "Q", deltas=(0.1, 0.05, 0.025))
+    review.main([str(quick), str(archive)])
+    out = capsys.readouterr().out
+    assert "(2 series)" in out and "method=proposed" not in out
+    review.main([str(quick), str(archive), "--all"])
+    out = capsys.readouterr().out
+    assert "method=proposed" in out and "method=morris" in out
+
+
+def test_nothing_compared_fails(tmp_path, capsys):
+    (tmp_path / "A").mkdir()
+    (tmp_path / "B").mkdir()
+    assert review.main([str(tmp_path / "A"), str(tmp_path / "B")]) == 1
+    assert "NOTHING COMPARED" in capsys.readouterr().out

@@ -6,7 +6,8 @@ and the archive, or the archives of two commits), each holding
 ``<chapter>/<name>.nc`` and ``tables/<name>.csv``:
 
 * per experiment and per **error series** -- every data variable whose name starts
-  with ``error`` -- the largest relative difference
+  with ``error`` or ends with ``_error`` (``error_level``, ``p_error``,
+  ``discretization_error``, ...) -- the largest relative difference
   ``|a - b| / max(|a|, |b|)`` on the coordinate values both files have (an inner
   join: the quick config has fewer levels than the paper config);
 * per **rate-table series** -- the rows of ``tables/<name>.csv`` with an
@@ -15,8 +16,11 @@ and the archive, or the archives of two commits), each holding
   levels (otherwise the fit is over different data and is not compared).
 
 It prints one table (experiment, series, quantity, max difference, tolerance,
-verdict), lists the files present on one side only, and exits with 1 when anything
-disagrees, 0 otherwise.
+verdict; rows that were not compared are counted per experiment unless ``--all``
+is given), lists the files present on one side only, and exits with 1 when anything
+disagrees, 0 otherwise. A disagreeing experiment whose two runs had different
+configurations names the differing config keys in its verdict: the quick config
+agrees with the paper config only where it differs in the list of levels alone.
 
 Default tolerances
 ------------------
@@ -37,7 +41,8 @@ rounding), and a relative error change of rtol moves a least-squares order over 
 factor 8 in x by about rtol / log(8); 1e-4 sits above both and far below any
 meaningful change (the pass windows are 0.3-0.5 wide).
 
-Verdicts: ``ok``; ``DIFFERS`` (outside the tolerance, a NaN on one side only, or an
+A review that compared nothing (no common error series, no fit on equal levels)
+fails too. Verdicts: ``ok``; ``DIFFERS`` (outside the tolerance, a NaN on one side only, or an
 error variable present in one file only) -- these set the exit code; ``not
 compared`` (no common coordinate values, or the rate series' levels differ) and
 ``only in A``/``only in B`` for a rate series -- these depend on the configs and
@@ -57,6 +62,7 @@ import numpy as np
 import pandas as pd
 
 __all__ = ["RTOL_ERROR", "ATOL_ERROR", "ATOL_ORDER", "Row", "Review", "series_columns",
+           "is_error_name",
            "max_relative_difference", "compare_errors", "compare_rate_tables",
            "compare_results", "format_review", "main"]
 
@@ -96,8 +102,15 @@ class Review:
     missing_requested: list[str] = field(default_factory=list)
 
     @property
+    def compared(self) -> int:
+        """Number of rows that compared numbers (verdict ok or DIFFERS)."""
+        return sum(r.failed or r.verdict == "ok" for r in self.rows)
+
+    @property
     def ok(self) -> bool:
-        return not self.missing_requested and not any(r.failed for r in self.rows)
+        """Something was compared, nothing disagrees, every requested experiment is there."""
+        return (self.compared > 0 and not self.missing_requested
+                and not any(r.failed for r in self.rows))
 
 
 def series_columns(df: pd.DataFrame) -> list[str]:
@@ -160,9 +173,14 @@ def max_relative_difference(a, b, *, atol: float = 0.0) -> float:
     return float(rel.max()) if rel.size else 0.0
 
 
+def is_error_name(name: str) -> bool:
+    """Whether a data variable is an error series (``error*`` or ``*_error``)."""
+    return name.startswith("error") or name.endswith("_error")
+
+
 def compare_errors(experiment: str, ds_a, ds_b, *, rtol: float = RTOL_ERROR,
                    atol: float = ATOL_ERROR) -> list[Row]:
-    """Rows for every data variable named ``error*`` of two results of one experiment.
+    """Rows for every error series (:func:`is_error_name`) of two results of one experiment.
 
     Parameters
     ----------
@@ -181,7 +199,7 @@ def compare_errors(experiment: str, ds_a, ds_b, *, rtol: float = RTOL_ERROR,
     import xarray as xr
 
     names = sorted({str(v) for ds in (ds_a, ds_b) for v in ds.data_vars
-                    if str(v).startswith("error")})
+                    if is_error_name(str(v))})
     tol = f"rtol {rtol:g}"
     rows = []
     for name in names:
@@ -326,11 +344,12 @@ def compare_results(a, b, experiments=None, *, rtol_error: float = RTOL_ERROR,
             name = Path(key).stem
             if compare == "nc":
                 ds_a, ds_b = open_result(fa[key]), open_result(fb[key])
+                rows = compare_errors(name, ds_a, ds_b, rtol=rtol_error, atol=atol_error)
                 note = _config_note(ds_a, ds_b)
-                if note:
-                    review.rows.append(Row(name, "-", "config", float("nan"), "-",
-                                           f"differs: {note}"))
-                review.rows += compare_errors(name, ds_a, ds_b, rtol=rtol_error, atol=atol_error)
+                for r in rows:
+                    if r.failed and note:
+                        r.verdict += f"; config differs: {note}"
+                review.rows += rows
             else:
                 df_a, df_b = pd.read_csv(fa[key]), pd.read_csv(fb[key])
                 review.rows += compare_rate_tables(name, df_a, df_b, atol=atol_order)
@@ -341,12 +360,36 @@ def compare_results(a, b, experiments=None, *, rtol_error: float = RTOL_ERROR,
     return review
 
 
-def format_review(review: Review) -> str:
-    """The review as a plain-text table, followed by the one-sided files and a verdict."""
+def _shown_rows(rows: list[Row], all_rows: bool) -> list[Row]:
+    """Compared rows as they are; the others counted per (experiment, quantity, verdict)."""
+    if all_rows:
+        return rows
+    shown, groups = [], {}
+    for r in rows:
+        if r.failed or r.verdict == "ok":
+            shown.append(r)
+            continue
+        key = (r.experiment, r.quantity, r.verdict, r.tolerance)
+        if key not in groups:
+            groups[key] = [Row(r.experiment, "", r.quantity, float("nan"), r.tolerance,
+                               r.verdict), 0]
+            shown.append(groups[key][0])
+        groups[key][1] += 1
+    for row, n in groups.values():
+        row.series = f"({n} series)" if n > 1 else "(1 series)"
+    return shown
+
+
+def format_review(review: Review, all_rows: bool = False) -> str:
+    """The review as a plain-text table, followed by the one-sided files and a verdict.
+
+    Rows that were not compared (``not compared``, ``only in A/B``) are counted per
+    experiment unless ``all_rows``.
+    """
     head = ("experiment", "series", "quantity", "max difference", "tolerance", "verdict")
     body = [(r.experiment, r.series, r.quantity,
              "" if np.isnan(r.max_difference) else f"{r.max_difference:.3g}",
-             r.tolerance, r.verdict) for r in review.rows]
+             r.tolerance, r.verdict) for r in _shown_rows(review.rows, all_rows)]
     widths = [max([len(h)] + [len(row[i]) for row in body]) for i, h in enumerate(head)]
     fmt = "  ".join(f"{{:<{w}}}" for w in widths)
     lines = [f"A = {review.a}", f"B = {review.b}", "", fmt.format(*head),
@@ -358,10 +401,15 @@ def format_review(review: Review) -> str:
     if review.missing_requested:
         lines += ["", "requested but not on both sides: " + ", ".join(review.missing_requested)]
     n_bad = sum(r.failed for r in review.rows)
-    lines += ["", "AGREE" if review.ok else
-              f"DISAGREE: {n_bad} of {len(review.rows)} comparisons"
-              + (f", {len(review.missing_requested)} requested experiments missing"
-                 if review.missing_requested else "")]
+    if review.ok:
+        verdict = f"AGREE: {review.compared} comparisons"
+    elif review.compared == 0:
+        verdict = "NOTHING COMPARED: no common error series or equal-level fits"
+    else:
+        verdict = f"DISAGREE: {n_bad} of {review.compared} comparisons"
+    if review.missing_requested:
+        verdict += f"; {len(review.missing_requested)} requested experiments missing"
+    lines += ["", verdict]
     return "\n".join(lines)
 
 
@@ -380,13 +428,15 @@ def main(argv=None) -> int:
                         help=f"absolute floor on errors (default {ATOL_ERROR:g})")
     parser.add_argument("--atol-order", type=float, default=ATOL_ORDER,
                         help=f"absolute tolerance on fitted orders (default {ATOL_ORDER:g})")
+    parser.add_argument("--all", action="store_true",
+                        help="list every series, also those not compared")
     args = parser.parse_args(argv)
     try:
         review = compare_results(args.a, args.b, args.experiments, rtol_error=args.rtol_error,
                                  atol_error=args.atol_error, atol_order=args.atol_order)
     except ValueError as exc:
         parser.error(str(exc))
-    print(format_review(review))
+    print(format_review(review, all_rows=args.all))
     return 0 if review.ok else 1
 
 
