@@ -69,7 +69,8 @@ def test_changed_errors_disagree(archive, tmp_path, capsys):
     line = next(ln for ln in out.splitlines() if ln.startswith("demo") and " error " in ln)
     assert "DIFFERS" in line and "0.0001" in line
     # the same order: the fitted orders agree
-    assert verdicts(review.compare_results(archive, b))[("demo", "method=morris", "lsq_order")] == "ok"
+    v = verdicts(review.compare_results(archive, b))
+    assert v[("demo", "method=morris", "lsq_order")] == "ok"
     # a looser tolerance accepts it
     assert review.main([str(archive), str(b), "--rtol-error", "1e-3"]) == 0
 

@@ -114,13 +114,14 @@ def provenance(experiment: str, cfg: dict, wall_time: float, thesis: str = "",
     created = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
     command = shlex.join(sys.argv) if command is None else command
     what = f" ({thesis})" if thesis else ""
+    changes = " with local changes" if dirty else ""
     return {
         "Conventions": CONVENTIONS,
         "title": f"nlsph replication of H. Lee (2021): experiment {experiment}{what}",
         "summary": (f"Results of the experiment '{experiment}' of the nlsph pipeline, which "
                     f"reproduces {thesis or 'results'} of the thesis {REFERENCES}. The "
                     "configuration is in config_json; every variable has long_name and units."),
-        "history": f"{created} {command} (nlsph at git {commit}{' with local changes' if dirty else ''})",
+        "history": f"{created} {command} (nlsph at git {commit}{changes})",
         "source": f"nlsph {_nlsph_version()} (python {platform.python_version()}), git {commit}",
         "references": REFERENCES,
         "date_created": created,

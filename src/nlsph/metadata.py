@@ -157,7 +157,8 @@ def _own(attrs: Mapping, key: str, name: str) -> bool:
     return not (key == "long_name" and value == name)
 
 
-def missing_metadata(ds, defaults: Mapping[str, tuple[str, str]] = DEFAULTS) -> dict[str, list[str]]:
+def missing_metadata(ds, defaults: Mapping[str, tuple[str, str]] = DEFAULTS
+                     ) -> dict[str, list[str]]:
     """Variables and coordinates of ``ds`` that would stay undescribed.
 
     Parameters
@@ -225,7 +226,7 @@ def describe(ds, defaults: Mapping[str, tuple[str, str]] = DEFAULTS, *, strict: 
         default = defaults.get(str(name))
         if default is None:
             continue
-        for key, value in zip(("long_name", "units"), default):
+        for key, value in zip(("long_name", "units"), default, strict=True):
             if not _own(var.attrs, key, str(name)):
                 var.attrs[key] = value
     return ds

@@ -256,7 +256,7 @@ def compare_rate_tables(experiment: str, df_a: pd.DataFrame, df_b: pd.DataFrame,
         groups = {}
         for key, g in (df.groupby(keys, sort=False, dropna=False) if keys else [((), df)]):
             key = key if isinstance(key, tuple) else (key,)
-            label = series_label(dict(zip(keys, key)))
+            label = series_label(dict(zip(keys, key, strict=True)))
             groups[label] = (np.sort(g["x"].to_numpy(float)), float(g["lsq_order"].iloc[0]))
         fits.append(groups)
     fa, fb = fits

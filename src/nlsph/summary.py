@@ -107,7 +107,7 @@ def fitted_series(table: pd.DataFrame) -> list[dict]:
         fine = float(lsq_order(x[-3:], err[-3:])) if len(x) >= 3 else float("nan")
         first = g.iloc[0]
         out.append({
-            "series": series_label(dict(zip(keys, key))),
+            "series": series_label(dict(zip(keys, key, strict=True))),
             "expected_order": float(first.get("expected_order", np.nan)),
             "order_all": float(first["lsq_order"]),
             "order_finest3": fine,
