@@ -25,25 +25,29 @@ agrees with the paper config only where it differs in the list of levels alone.
 Default tolerances
 ------------------
 ``rtol_error = 1e-6`` (with ``atol_error = 1e-13``): the same code and config must
-reproduce an error to the accuracy of its solver, not to the last bit. Everything
-in the pipeline is either a direct computation, reproducible to rounding (1e-15
-relative) up to summation order (threads, BLAS, FFT plans), or the 2D GMRES solves
-stopped at a relative residual of 1e-10, whose solutions differ between two
-rounding histories by far less than 1e-6 of an error that is itself at least 1e-3
-of the solution. 1e-6 is 1e10 machine epsilons of slack for that, and still four
-orders of magnitude below the smallest change a real edit makes (a level, a weight,
-a kernel moves an error by more than its discretization-error estimate, 1e-4 of it
-or more). The absolute floor 1e-13 covers errors at rounding level (spectral
-accuracy reaches 4e-16), whose relative difference is noise.
+reproduce an error to the accuracy of its solver, not necessarily to the last bit.
+The direct computations (chapter 2 time stepping, chapter 3 per-mode solves, the 1D
+banded solves) reproduce to rounding, in practice bit for bit: a quick run against
+the archive differs by 0 on every common level of chapters 2 and 3. Summation order
+(threads, BLAS, FFT plans, another machine) changes them by ~1e-15 relative; the 2D
+GMRES solves stop at a relative residual of 1e-10, so their iterates can move by
+about that times the conditioning, which is far below 1e-6 of errors that are
+O(delta^2) modelling errors. So 1e-6 leaves many orders of magnitude for a second
+run of the same code, and is still below what a change of the numerics does: a
+different grid (m in dirichlet_1d, h_ratio in dirichlet_2d) moves their errors by
+5e-4 to 2e-2 relative (measured, quick config against the archive; only
+error_inhomogeneous, all modelling error, moves by as little as 3e-7). The absolute
+floor 1e-13 covers errors at rounding level (spectral accuracy reaches 4e-16, some
+identity checks 1e-16), whose relative difference is noise.
 
 ``atol_order = 1e-4``: the tables store orders with 6 significant digits (5e-6 of
 rounding), and a relative error change of rtol moves a least-squares order over a
 factor 8 in x by about rtol / log(8); 1e-4 sits above both and far below any
-meaningful change (the pass windows are 0.3-0.5 wide).
+meaningful change (the pass windows are 0.3-0.6 wide).
 
 A review that compared nothing (no common error series, no fit on equal levels)
-fails too. Verdicts: ``ok``; ``DIFFERS`` (outside the tolerance, a NaN on one side only, or an
-error variable present in one file only) -- these set the exit code; ``not
+fails too. Verdicts: ``ok``; ``DIFFERS`` (outside the tolerance, a NaN on one side
+only, or an error variable present in one file only) -- these set the exit code; ``not
 compared`` (no common coordinate values, or the rate series' levels differ) and
 ``only in A``/``only in B`` for a rate series -- these depend on the configs and
 are listed only. Files on one side only are listed; they are an error only for
@@ -62,8 +66,7 @@ import numpy as np
 import pandas as pd
 
 __all__ = ["RTOL_ERROR", "ATOL_ERROR", "ATOL_ORDER", "Row", "Review", "series_columns",
-           "is_error_name",
-           "max_relative_difference", "compare_errors", "compare_rate_tables",
+           "series_label", "is_error_name", "max_relative_difference", "compare_errors", "compare_rate_tables",
            "compare_results", "format_review", "main"]
 
 RTOL_ERROR = 1e-6
