@@ -103,14 +103,15 @@ def write_manifest(results, output=None, rows=None) -> Path:
     rows : list of dict, optional
         :func:`manifest_rows` of ``results``, when already computed.
     """
-    from .io import _umask
+    from .io import _host, _umask
 
     rows = manifest_rows(results) if rows is None else rows
     output = Path(output) if output is not None else Path(results) / "MANIFEST.tsv"
     text = "\t".join(COLUMNS) + "\n" + "".join(
         "\t".join(row[c] for c in COLUMNS) + "\n" for row in rows)
     output.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=output.name + ".", suffix=".tmp", dir=output.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f"{output.name}.{_host()}-{os.getpid()}.", suffix=".tmp",
+                               dir=output.parent)
     try:
         with os.fdopen(fd, "w") as f:
             f.write(text)
