@@ -18,7 +18,8 @@ import tempfile
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
-__all__ = ["COLUMNS", "PROVENANCE", "manifest_rows", "write_manifest", "stale", "main"]
+__all__ = ["COLUMNS", "PROVENANCE", "result_files", "manifest_rows", "write_manifest", "stale",
+           "main"]
 
 #: Columns of MANIFEST.tsv, in order.
 COLUMNS = ("path", "experiment", "git_commit", "code_hash", "sha256", "git_dirty", "status")

@@ -157,7 +157,7 @@ def _own(attrs: Mapping, key: str, name: str) -> bool:
     return not (key == "long_name" and value == name)
 
 
-def missing_metadata(ds, defaults: Mapping[str, tuple[str, str]] = DEFAULTS
+def missing_metadata(ds, defaults: Mapping[str, tuple[str, str]] | None = None
                      ) -> dict[str, list[str]]:
     """Variables and coordinates of ``ds`` that would stay undescribed.
 
@@ -173,6 +173,7 @@ def missing_metadata(ds, defaults: Mapping[str, tuple[str, str]] = DEFAULTS
         name -> the attributes (``"long_name"``, ``"units"``) that the variable
         lacks and that no default supplies; empty when everything is described.
     """
+    defaults = DEFAULTS if defaults is None else defaults
     out = {}
     for name, var in ds.variables.items():
         lacking = [key for key in ("long_name", "units")
@@ -182,7 +183,8 @@ def missing_metadata(ds, defaults: Mapping[str, tuple[str, str]] = DEFAULTS
     return out
 
 
-def describe(ds, defaults: Mapping[str, tuple[str, str]] = DEFAULTS, *, strict: bool = True):
+def describe(ds, defaults: Mapping[str, tuple[str, str]] | None = None, *,
+             strict: bool = True):
     """Return a copy of ``ds`` whose variables and coordinates all have long_name and units.
 
     Parameters
@@ -214,6 +216,7 @@ def describe(ds, defaults: Mapping[str, tuple[str, str]] = DEFAULTS, *, strict: 
     >>> ds.delta.attrs["units"], ds.error.attrs["long_name"]
     ('1', 'error against the reference solution')
     """
+    defaults = DEFAULTS if defaults is None else defaults
     if strict:
         missing = missing_metadata(ds, defaults)
         if missing:
