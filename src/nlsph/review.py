@@ -66,8 +66,8 @@ import numpy as np
 import pandas as pd
 
 __all__ = ["RTOL_ERROR", "ATOL_ERROR", "ATOL_ORDER", "Row", "Review", "series_columns",
-           "series_label", "is_error_name", "max_relative_difference", "compare_errors", "compare_rate_tables",
-           "compare_results", "format_review", "main"]
+           "series_label", "is_error_name", "max_relative_difference", "compare_errors",
+           "compare_rate_tables", "compare_results", "format_review", "main"]
 
 RTOL_ERROR = 1e-6
 ATOL_ERROR = 1e-13
