@@ -229,7 +229,9 @@ def test_corrupt_result_reruns_its_producer(quick_run):
 
 
 def test_stale_tmp_files_are_removed(quick_run):
-    tmp = quick_run / "results/ch3/stokes_steady.nc.abc123.tmp"
+    from nlsph.io import _host
+
+    tmp = quick_run / f"results/ch3/stokes_steady.nc.{_host()}-999999999.abc123.tmp"   # writer gone
     tmp.write_bytes(b"partial")
     dry(quick_run)
     assert not tmp.exists()

@@ -22,7 +22,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 import time
 from pathlib import Path
 
@@ -40,7 +39,9 @@ def write_stamp(stamp_file, stamp: str, outputs) -> None:
     body = {"stamp": stamp, "outputs": {o: sha256(o) for o in outputs}}
     path = Path(stamp_file)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    from .io import temp_file
+
+    fd, tmp = temp_file(path)
     with os.fdopen(fd, "w") as fh:
         json.dump(body, fh, indent=1, sort_keys=True)
         fh.write("\n")
@@ -90,13 +91,3 @@ def reconcile(jobs) -> dict[str, list[str]]:
                     os.utime(f, (1, 1))   # 1 s, not 0: Snakemake skips its check for mtime 0
             report["stale"].append(name)
     return report
-
-
-def remove_stale_tmp(*roots) -> list[str]:
-    """Delete ``*.tmp`` files left by writes that were killed (atomic writes use them)."""
-    removed = []
-    for root in roots:
-        for p in Path(root).rglob("*.tmp"):
-            p.unlink(missing_ok=True)
-            removed.append(str(p))
-    return removed

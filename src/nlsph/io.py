@@ -213,6 +213,13 @@ def remove_stale_tmp(root, *, min_age_s: float = 600.0) -> list[Path]:
     return removed
 
 
+def temp_file(path):
+    """``(fd, name)`` of a new temporary file beside ``path``, named for its writer
+    (host and pid), so that :func:`remove_stale_tmp` knows when it is abandoned."""
+    path = Path(path)
+    return tempfile.mkstemp(prefix=f"{path.name}.{_host()}-{os.getpid()}.", suffix=".tmp", dir=path.parent)
+
+
 def _host() -> str:
     return re.sub(r"[^A-Za-z0-9_]", "_", socket.gethostname().split(".")[0]) or "host"
 

@@ -124,6 +124,11 @@ def write_manifest(results, output=None, rows=None) -> Path:
     return output
 
 
+def job(inputs, output) -> None:
+    """Pipeline entry (role ``summary``): ``MANIFEST.tsv`` of the results directory holding ``output``."""
+    write_manifest(Path(output).parent, output)
+
+
 def stale(rows, current: Mapping[str, str] | Callable[[str], str]) -> list[str]:
     """Paths of the result files not produced by the current code.
 

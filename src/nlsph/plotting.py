@@ -62,7 +62,8 @@ def save(fig, pdf_path, png_path=None) -> None:
     temporary name and renamed, so a killed job leaves no truncated figure.
     """
     import os
-    import tempfile
+
+    from .io import temp_file
 
     tidy_log_axes(fig)
     pdf_path = Path(pdf_path)
@@ -73,7 +74,7 @@ def save(fig, pdf_path, png_path=None) -> None:
     mask = os.umask(0)
     os.umask(mask)
     for path, fmt, kw in targets:
-        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+        fd, tmp = temp_file(path)
         os.close(fd)
         try:
             fig.savefig(tmp, format=fmt, **kw)

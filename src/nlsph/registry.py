@@ -226,6 +226,20 @@ def plan(config: dict) -> list[Job]:
                     benchmark=f"results/benchmarks/{s.name}.tsv",
                     spec={"role": "summary", "function": s.function, "code": code}))
     jobs += _table_jobs(global_tables(), located, "global", "Summaries across chapters", "")
+    tables = [j.outputs["csv"] for j in jobs if j.role == "table"]
+    results = [o for j in jobs if j.role in ("run", "level", "merge") for o in j.outputs.values()]
+    for name, function, outs, ins, caption in (
+            ("summary", "nlsph.summary:job",
+             {"out": "results/summary.csv", "md": "results/summary.md", "html": "results/summary.html"},
+             tables + [p for _, p in located.values()],
+             "Every fitted series of the pipeline: chapter, experiment, thesis claim, expected and "
+             "observed order (all levels and finest three), window, verdict, wall time."),
+            ("manifest", "nlsph.manifest:job", {"out": "results/MANIFEST.tsv"}, results, "")):
+        code, src = _hash_for("summary", [_split(function)[0]])
+        jobs.append(Job(rule=name, role="summary", block="global", outputs=outs, inputs=ins, sources=src,
+                        log=f"results/logs/{name}.log", benchmark=f"results/benchmarks/{name}.tsv",
+                        category="Summaries across chapters", subcategory=name, caption=caption,
+                        spec={"role": "summary", "function": function, "code": code}))
     return jobs
 
 

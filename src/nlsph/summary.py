@@ -25,7 +25,7 @@ import pandas as pd
 from .rates import lsq_order
 from .review import series_columns, series_label
 
-__all__ = ["COLUMNS", "fitted_series", "build_summary", "write_summary", "summary_markdown",
+__all__ = ["COLUMNS", "job", "fitted_series", "build_summary", "write_summary", "summary_markdown",
            "at_a_glance", "render_block", "update_blocks", "main"]
 
 #: Columns of summary.csv, in order.
@@ -187,6 +187,17 @@ def write_summary(results, csv=None, md=None) -> tuple[Path, Path]:
     df.to_csv(csv, index=False, float_format="%.6g")
     md.write_text(summary_markdown(df))
     return csv, md
+
+
+def job(inputs, output) -> None:
+    """Pipeline entry (role ``summary``): ``summary.csv``/``.md``/``.html`` beside ``output``
+    from the results directory that holds it; ``inputs`` are the tables it depends on."""
+    from .reporting import write_html
+
+    csv = Path(output)
+    write_summary(csv.parent, csv, csv.with_suffix(".md"))
+    write_html(pd.read_csv(csv), csv.with_suffix(".html"),
+               "Every fitted series of the pipeline: thesis claim, expected and observed order, verdict")
 
 
 def _range(values, spec: str = ".2f") -> str:

@@ -6,7 +6,8 @@ import sys
 from collections import defaultdict
 
 from nlsph.config import check_resources, load_config, validate_config
-from nlsph.freshness import reconcile, remove_stale_tmp
+from nlsph.freshness import reconcile
+from nlsph.io import remove_stale_tmp
 from nlsph.registry import assign_stamps, chapters, plan
 from nlsph.reporting import rst_text, table_summary
 
@@ -27,7 +28,8 @@ JOBS = plan(config)
 assign_stamps(JOBS)
 check_resources(JOBS, LIMITS)
 if workflow.is_main_process:
-    remove_stale_tmp("results", "figures")
+    for _root in ("results", "figures"):
+        remove_stale_tmp(_root)
     FRESHNESS = reconcile(JOBS)
 
 # jobs use the threads their rule declares, no more (BLAS, numba)
@@ -65,7 +67,7 @@ CAPTION = REPO / "workflow" / "report" / "caption.rst"
 def outputs(job):
     """The job's outputs; figures (PNG) and tables (HTML) flagged for the report."""
     outs = dict(job.outputs)
-    key = {"figure": "png", "table": "html"}.get(job.role)
+    key = {"figure": "png", "table": "html", "summary": "html" if "html" in outs else None}.get(job.role)
     if key:
         outs[key] = report(outs[key], caption=str(CAPTION), category=job.category,
                            subcategory=job.subcategory,

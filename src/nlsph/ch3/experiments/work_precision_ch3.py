@@ -32,6 +32,7 @@ def run(cfg: dict):
     ref = solve(Nref, kern, d, th)
     loc = solve(Nref, kern, d, th, local=True)
     rows = []
+    solve(int(cfg["N"][0]), kern, d, th)                                   # warm-up, untimed
     for N in cfg["N"]:
         t, spread, u = median_time(lambda: solve(int(N), kern, d, th), reps)
         rows.append({"method": f"half-disk solve, delta={d:g}", "size": N, "error": rel(embed(u, Nref), ref),

@@ -37,6 +37,8 @@ def run(cfg: dict):
         kernel = get_kernel(kname)
         for method in cfg["methods"]:
             for d in cfg["deltas"]:
+                solve(method, kernel, float(d), m, HOMOGENEOUS)                 # warm-up, untimed
+                solve_sparse(method, kernel, float(d), m, HOMOGENEOUS)
                 t, spread, (x, u) = median_time(lambda: solve(method, kernel, float(d), m, HOMOGENEOUS), reps)
                 tb, sb, (_, ub) = median_time(lambda: solve_sparse(method, kernel, float(d), m, HOMOGENEOUS),
                                               reps)
