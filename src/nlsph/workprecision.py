@@ -77,10 +77,10 @@ def work_precision_table(*datasets) -> pd.DataFrame:
     rows = []
     for ds in datasets:
         exp = ds.attrs.get("experiment", "")
-        for m in ds.method.values:
-            s = ds.sel(method=m)
-            for lv in ds.level.values:
-                r = s.sel(level=lv)
+        for i, m in enumerate(ds.method.values):
+            s = ds.isel(method=i)
+            for lv in range(ds.sizes["level"]):
+                r = s.isel(level=lv)
                 if not np.isfinite(float(r.error)):
                     continue
                 rows.append({"experiment": exp, "family": ds.attrs.get("family", ""), "method": str(m),
@@ -99,8 +99,8 @@ def time_to_error_table(*datasets, targets=TARGETS) -> pd.DataFrame:
     of the same family is cheapest at that target."""
     rows = []
     for ds in datasets:
-        for m in ds.method.values:
-            s = ds.sel(method=m)
+        for i, m in enumerate(ds.method.values):
+            s = ds.isel(method=i)
             for target in targets:
                 t, how = time_to_error(s.error.values, s.time_s.values, target)
                 rows.append({"experiment": ds.attrs.get("experiment", ""), "family": ds.attrs.get("family", ""),

@@ -14,7 +14,7 @@ def work_precision(ds):
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, m in enumerate(ds.method.values):
-        s = ds.sel(method=m)
+        s = ds.isel(method=k)
         ok = np.isfinite(s.error.values) & np.isfinite(s.time_s.values)
         if not ok.any():
             continue
