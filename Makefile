@@ -7,7 +7,7 @@ CORES  ?= 2
 # the whole configuration of a run: `make figures CONFIG=my.yaml` (no fallback to config.yaml)
 CONFIG ?= config/config.yaml
 
-.PHONY: help env figures quick test test-slow lint benchmark clean
+.PHONY: help env figures quick test test-slow lint benchmark review report readme clean
 
 help:  ## this list
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 16
@@ -40,6 +40,26 @@ lint: $(STAMP)  ## ruff, snakefmt --check and snakemake --lint
 benchmark: $(STAMP)  ## wall time of each chapter from scratch (results/benchmarks/wall_time.csv)
 	$(BIN)/python workflow/scripts/benchmark.py
 	$(BIN)/python -m nlsph.ch4.dirichlet1d.benchmark
+
+# `make review`: the quick config against the archive, on the levels both have;
+# `make review EXPERIMENTS="model1_fixed dirichlet_2d"`: those experiments at full size;
+# `make review A=old/results B=results`: two archives, nothing computed.
+review: $(STAMP)  ## compare a fresh run (quick, or EXPERIMENTS at full size) or archive B with archive A
+ifdef A
+	$(BIN)/python -m nlsph.review $(A) $(or $(B),results)
+else ifdef EXPERIMENTS
+	$(BIN)/snakemake -j$(CORES) --configfile config/config.yaml --directory build/review-full $(EXPERIMENTS)
+	$(BIN)/python -m nlsph.review results build/review-full/results --experiments $(EXPERIMENTS)
+else
+	$(BIN)/snakemake -j$(CORES) --configfile config/quick.yaml --directory build/review
+	$(BIN)/python -m nlsph.review results build/review/results
+endif
+
+report: $(STAMP)  ## report.html from the archive (recomputes nothing)
+	$(BIN)/snakemake --configfile $(CONFIG) --report report.html
+
+readme: $(STAMP)  ## rewrite the README's generated blocks from results/ (--check: make test)
+	$(BIN)/python workflow/scripts/update_readme.py
 
 clean:  ## remove build/ (quick runs, benchmarks) and Snakemake's .snakemake/ state; results/ stays
 	rm -rf build .snakemake

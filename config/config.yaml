@@ -152,7 +152,7 @@ ch4_2d:
     map_delta: 0.05
   work_precision_ch4_2d:
     deltas: [0.2, 0.1, 0.05]
-    h_ratio: 3
+    h_ratio: 4
     methods: [proposed, morris, constant]
     repeats: 3
     baseline_max_unknowns: 60000

@@ -49,7 +49,7 @@ ch4_1d:
     deltas: [0.1, 0.05, 0.025, 0.0125]
     methods: [proposed, constant, morris, morris_capped]
     kernels: [constant, linear]
-    m: [8, 16, 32]
+    m: [16, 32, 64]     # the paper's grids: comparable with the archive (make review)
     beta_max: 1.5
     profile_xi_max: 4.0
   dirichlet_1d_hypotheses:
@@ -99,7 +99,7 @@ ch3:
     kernel: constant
     delta: [0.1, 0.05, 0.025]
     n_angle_over_pi: [0.0, 0.2]
-    N: 32
+    N: 64
     seed: 1
   navier_steady:
     kernel: constant
@@ -146,9 +146,9 @@ ch4_2d:
     eps_ratio: 0.3333333333333333
   dirichlet_2d:
     deltas: [0.2, 0.1, 0.05]
-    h_ratio: 3
+    h_ratio: 4           # the paper's grids: comparable with the archive
     methods: [proposed, morris, constant]
-    map_delta: 0.1
+    map_delta: 0.05
   work_precision_ch4_2d:
     deltas: [0.2, 0.1]
     h_ratio: 3
