@@ -247,3 +247,40 @@ def test_fresh_clone_is_up_to_date(tmp_path):
     out = snakemake("-j2", cwd=clone, snakefile=clone / "Snakefile")
     assert "Nothing to be done" in out.stdout + out.stderr, out.stdout[-3000:]
     assert _git(clone, "status", "--porcelain") == ""
+
+
+def test_report_contains_every_figure_and_table(quick_run):
+    """`snakemake --report` of the quick run: every figure and table page is in it, and
+    producing it ran no job."""
+    stamps = {p: p.stat().st_mtime_ns for p in quick_run.glob("results/stamps/**/*.json")}
+    snakemake("--configfile", quick_run / "config/quick.yaml", "--report", quick_run / "report.html",
+              cwd=quick_run, snakefile=quick_run / "Snakefile")
+    html = (quick_run / "report.html").read_text()
+    for ch in chapters().values():
+        for e in ch.experiments:
+            for f in e.figures:
+                assert f"{f.name}.png" in html, f.name
+            for t in e.tables:
+                assert f"{t.name}.html" in html, t.name
+    assert "Readings of the thesis" in html
+    assert {p: p.stat().st_mtime_ns for p in quick_run.glob("results/stamps/**/*.json")} == stamps
+
+
+def test_archive_is_current():
+    """Every archived output was produced by the current code and config (its stamp
+    matches); a stale archive is reported with the files concerned."""
+    from nlsph.config import load_config as load_all
+    from nlsph.freshness import is_fresh
+    from nlsph.registry import assign_stamps, plan
+
+    cfg = load_all([], {}, REPO / "config" / "config.yaml")
+    jobs = plan(cfg)
+    assign_stamps(jobs)
+    cwd = os.getcwd()
+    try:
+        os.chdir(REPO)
+        stale = [f"{j.rule}{'[' + j.level + ']' if j.level else ''}: {', '.join(j.outputs.values())}"
+                 for j in jobs if not is_fresh(j)]
+    finally:
+        os.chdir(cwd)
+    assert not stale, "stale archive (regenerate with `make figures`):\n  " + "\n  ".join(stale)

@@ -280,8 +280,67 @@ def render_block(name: str, results) -> str:
                                                 key=lambda kv: (kv[1][0], kv[0])):
             lines.append(f"| {chapter} | `{experiment}` | {_f(_wall_time(nc), '.3g')} |")
         return "\n".join(lines) + "\n"
+    if name == "time-to-error":
+        return _time_to_error_block(results)
+    if name == "stability":
+        return _csv_block(results / "tables" / "stability.csv")
+    if name == "job-times":
+        return _job_times_block(results)
     raise ValueError(f"unknown README block {name!r} (known: results-at-a-glance, "
-                     "series-<experiment>, wall-times)")
+                     "series-<experiment>, wall-times, time-to-error, stability, job-times)")
+
+
+def _time_to_error_block(results: Path) -> str:
+    """Per experiment and target error: the cheapest method and its time (time_to_error.csv)."""
+    path = results / "tables" / "time_to_error.csv"
+    if not path.exists():
+        return "(no work-precision results)\n"
+    df = pd.read_csv(path)
+    lines = ["| experiment | target error | cheapest method | time (s) | methods reaching it |",
+             "|---|---|---|---|---|"]
+    for (exp, target), g in df.groupby(["experiment", "target_error"], sort=True):
+        ok = g.dropna(subset=["time_s"]).sort_values("time_s")
+        best = f"{ok.method.iloc[0]} | {ok.time_s.iloc[0]:.3g}" if len(ok) else "not reached | "
+        lines.append(f"| `{exp}` | {target:g} | {best} | {len(ok)} of {len(g)} |")
+    return "\n".join(lines) + "\n"
+
+
+def _csv_block(path: Path) -> str:
+    if not path.exists():
+        return f"({path.name} not computed)\n"
+    df = pd.read_csv(path)
+    cols = list(df.columns)
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(_f(v, ".3g") if isinstance(v, float) else str(v) for v in row) + " |"
+              for row in df.itertuples(index=False)]
+    return "\n".join(lines) + "\n"
+
+
+def _job_times_block(results: Path) -> str:
+    """Snakemake ``benchmark:`` files summed per rule family: jobs, total and median job time."""
+    rows = []
+    for tsv in sorted((results / "benchmarks").rglob("*.tsv")):
+        try:
+            t = float(pd.read_csv(tsv, sep="\t")["s"].iloc[-1])
+        except (OSError, ValueError, KeyError, IndexError):
+            continue
+        rel = tsv.relative_to(results / "benchmarks")
+        rule = rel.parts[0] if len(rel.parts) > 1 else rel.stem
+        kind = ("figure" if rule.startswith(("fig", "work_precision_ch")) and len(rel.parts) == 1
+                and not (results / "ch2" / f"{rule}.nc").exists() and not _is_result(results, rule)
+                else "table" if rule.startswith("table_") else "job")
+        rows.append((kind, rule, t))
+    if not rows:
+        return "(no benchmark files)\n"
+    df = pd.DataFrame(rows, columns=["kind", "rule", "s"])
+    lines = ["| kind | jobs | total job time (s) | median (s) | max (s) |", "|---|---|---|---|---|"]
+    for kind, g in df.groupby("kind"):
+        lines.append(f"| {kind} | {len(g)} | {g.s.sum():.1f} | {g.s.median():.2f} | {g.s.max():.1f} |")
+    return "\n".join(lines) + "\n"
+
+
+def _is_result(results: Path, rule: str) -> bool:
+    return any((results / d / f"{rule}.nc").exists() for d in ("ch2", "ch3", "ch4"))
 
 
 def update_blocks(text: str, results) -> str:
