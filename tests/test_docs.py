@@ -1,5 +1,5 @@
 """The repository's own documents: licence, citation, and the readings of the thesis
-(the same list in docs/readings.md and in the report's workflow page)."""
+(the same list in workflow/report/readings.md and in the report's workflow page)."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ def _items(text: str) -> list[tuple[int, str]]:
 
 
 def test_readings_same_in_markdown_and_report():
-    md = _items((REPO / "docs" / "readings.md").read_text())
+    md = _items((REPO / "workflow" / "report" / "readings.md").read_text())
     rst = _items((REPO / "workflow" / "report" / "workflow.rst").read_text())
     assert md == rst
     assert [n for n, _ in md] == list(range(1, len(md) + 1)) and len(md) >= 25
