@@ -284,3 +284,10 @@ def test_archive_is_current():
     finally:
         os.chdir(cwd)
     assert not stale, "stale archive (regenerate with `make figures`):\n  " + "\n  ".join(stale)
+
+
+def test_config_readme_is_current():
+    """config/README.md is generated from the schemas and configs (run the script to update)."""
+    out = subprocess.run([os.sys.executable, str(REPO / "workflow/scripts/config_readme.py"), "--check"],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
