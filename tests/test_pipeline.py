@@ -291,3 +291,12 @@ def test_config_readme_is_current():
     out = subprocess.run([os.sys.executable, str(REPO / "workflow/scripts/config_readme.py"), "--check"],
                          capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
+
+
+def test_rerun_figure_is_byte_identical(quick_run):
+    """No creation dates or other run-dependent bytes in the figures."""
+    files = [quick_run / "figures/fig3_rho.pdf", quick_run / "figures/fig3_rho.png"]
+    before = [f.read_bytes() for f in files]
+    snakemake("-j1", "--configfile", quick_run / "config/quick.yaml", "--forcerun", "fig3_rho", "fig3_rho",
+              cwd=quick_run, snakefile=quick_run / "Snakefile")
+    assert [f.read_bytes() for f in files] == before
