@@ -43,12 +43,12 @@ def test_maximum_principle_constant_velocity(model, code, R):
     fields = np.array([c, 0.0, 0.0])                     # c = 0.7, b = 0: stationary particles
     u0 = np.cos(x0) + 0.5 * np.sign(np.sin(3 * x0))      # discontinuous data
     for steps in (1, 7, 60):
-        x, u, _ = simulate(x0, u0, steps, dt, model, 1, R, code, c, coef, fields)
+        x, u, *_ = simulate(x0, u0, steps, dt, model, 1, R, code, c, coef, fields)
         assert np.allclose(x, x0, rtol=0, atol=1e-14)
         assert u.max() <= u0.max() + 1e-13 and u.min() >= u0.min() - 1e-13
     if R < hmin:
         # plain upwinding (Remark 1), where the CFL bound is sharp: beyond it the principle fails
-        _, u, _ = simulate(x0, u0, 60, 2.5 * dt, model, 1, R, code, c, coef, fields)
+        _, u, *_ = simulate(x0, u0, 60, 2.5 * dt, model, 1, R, code, c, coef, fields)
         assert not (u.max() <= u0.max() + 1e-13 and u.min() >= u0.min() - 1e-13)
 
 

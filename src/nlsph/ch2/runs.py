@@ -90,9 +90,21 @@ def source_coefficients(model: str, kernel_name: str, scheme: int, R: float,
     return sources.coefficients([sources.model2_source(kernel, R, scheme)])
 
 
+BLOWUP = 1e6     # max|U^n| past BLOWUP * max(1, max|u0|) ends a run as unstable (|u| <= 1 exactly)
+
+
+def status_text(unstable_step: int) -> str:
+    """"ok" or "unstable at step k" (k = first step whose iterate is non-finite or past the bound)."""
+    return "ok" if unstable_step < 0 else f"unstable at step {int(unstable_step)}"
+
+
 def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_dt: float,
                  T: float, local: bool) -> dict:
-    """One particle run; returns error, dt, n_steps, interactions and run time."""
+    """One particle run; returns error, dt, n_steps, interactions, run time and status.
+
+    A run whose iterate leaves [-BLOWUP, BLOWUP] (or turns non-finite) stops there:
+    ``unstable_step`` is that step (-1 when the run reached T) and ``error`` is the
+    finite error of the last kept iterate, against the exact solution at its time."""
     kernel = get_kernel(kernel_name)
     coef = source_coefficients(model, kernel_name, scheme, float(R), local)
     h = 2.0 * math.pi / N
@@ -100,18 +112,21 @@ def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_
     dt = T / steps
     x0 = h * np.arange(N)
     t0 = time.perf_counter()
-    x, u, count = simulate(x0, np.cos(x0), steps, dt, 1 if model == "I" else 2, scheme, R, kernel.code,
-                           sources.MU, coef, sources.FIELDS)
+    x, u, count, unstable, done = simulate(x0, np.cos(x0), steps, dt, 1 if model == "I" else 2, scheme,
+                                           R, kernel.code, sources.MU, coef, sources.FIELDS, BLOWUP)
     wall = time.perf_counter() - t0
-    err = float(np.max(np.abs(u - np.cos(x - T))))
-    return {"error": err, "dt": dt, "n_steps": steps, "interactions": count, "run_time": wall}
+    err = float(np.max(np.abs(u - np.cos(x - done * dt))))
+    return {"error": err, "dt": dt, "n_steps": steps, "interactions": count, "run_time": wall,
+            "unstable_step": unstable}
 
 
 def _warmup():
     # compile (or load from cache) before timing
     for model, code in ((1, 0), (2, 2)):
         simulate(np.linspace(0, 6, 8), np.zeros(8), 1, 0.01, model, 1, 0.5, code, 1.0,
-                 np.zeros((2, 3, 3), complex), sources.FIELDS)
+                 np.zeros((2, 3, 3), complex), sources.FIELDS, BLOWUP, np.zeros(2))
+        simulate(np.linspace(0, 6, 8), np.zeros(8), 1, 0.01, model, 1, 0.5, code, 1.0,
+                 np.zeros((2, 3, 3), complex), sources.FIELDS, BLOWUP)
 
 
 def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:
@@ -122,7 +137,7 @@ def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:
     fixed = "delta" in cfg
     paths = ["fixed"] if fixed else list(cfg["paths"])
     shape = (len(paths), len(schemes), len(Ns))
-    out = {k: np.zeros(shape) for k in ("error", "run_time", "interactions")}
+    out = {k: np.zeros(shape) for k in ("error", "run_time", "interactions", "unstable_step")}
     delta = np.zeros((len(paths), len(Ns)))
     for p, path in enumerate(paths):
         for n, N in enumerate(Ns):
@@ -140,6 +155,12 @@ def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:
             "run_time": (dims, out["run_time"], {"units": "s", "long_name": "time stepping wall time"}),
             "interactions": (dims, out["interactions"],
                              {"long_name": "particle-neighbour interactions summed over steps"}),
+            "unstable_step": (dims, out["unstable_step"].astype(int),
+                              {"long_name": "first step whose iterate is non-finite or past "
+                                            f"{BLOWUP:g} (-1: reached T)", "units": "1"}),
+            "status": (dims, np.vectorize(status_text, otypes=[object])(out["unstable_step"]).astype(str),
+                       {"long_name": "run status: ok, or unstable at step k (run stopped there)",
+                        "units": "1"}),
             "delta": (("path", "N"), delta,
                       {"long_name": "support radius: delta (Model I singular) or delta_bar"}),
             "h": ("N", h, {"long_name": "initial spacing 2 pi / N"}),
@@ -168,7 +189,7 @@ def run(cfg: dict, inputs=()) -> xr.Dataset:
     if inputs:                                # model_comparison: Model II from model2_ac
         other = open_result(inputs[0])
         ds2, how = _reuse_or_rerun(cfg, other)
-        per_run = ["error", "run_time", "interactions", "ns_per_interaction"]
+        per_run = ["error", "run_time", "interactions", "ns_per_interaction", "unstable_step", "status"]
         both = xr.concat([ds[per_run], ds2[per_run]], dim=xr.DataArray(["I", "II"], dims="model"),
                          join="exact")
         ds = xr.merge([both, ds.drop_vars(per_run)], join="exact", compat="override")
@@ -183,7 +204,7 @@ def _reuse_or_rerun(cfg: dict, other: xr.Dataset):
     import json
 
     o = json.loads(other.attrs["config_json"])
-    same = (o.get("N") == cfg["N"] and o.get("paths") == cfg.get("paths")
+    same = ("unstable_step" in other and o.get("N") == cfg["N"] and o.get("paths") == cfg.get("paths")
             and o.get("schemes") == cfg["schemes"] and o.get("c_dt") == cfg["c_dt"]
             and o.get("T", 1.0) == cfg.get("T", 1.0))
     if same:

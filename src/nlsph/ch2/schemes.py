@@ -219,8 +219,17 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
 
 
 @numba.njit(cache=True)
-def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):
-    """Run n_steps of forward Euler from U^0 = u0 at x0; return (x(T), U^N, interactions).
+def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
+             bound=1e300, history=np.empty(0)):
+    """Run n_steps of forward Euler from U^0 = u0 at x0.
+
+    Returns ``(x, U, interactions, unstable_step, steps_done)``: U = U^{steps_done}
+    at the positions x = x(steps_done dt).  A run stops cleanly at the first step k
+    whose max_j |U_j^k| is not finite or exceeds ``bound``; then unstable_step = k
+    and U is U^k if finite, else the last finite iterate U^{k-1}.  Otherwise
+    unstable_step = -1 and steps_done = n_steps.  ``history`` (length >= n_steps + 1,
+    optional) receives max_j |U_j^n| for n = 0..steps_done.  The check only reads
+    U, so the numbers of a run that does not blow up do not depend on ``bound``.
 
     model: 1 or 2; scheme: 1 or 2 of that model's subsection; coef: source
     coefficients, shape (2, 2K+1, 3), side 0 for c_hat > 0 and side 1 otherwise
@@ -244,6 +253,11 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):
     hse = np.empty(3 * n)
     side = np.zeros(n, dtype=np.int64)
     count = 0
+    unstable = -1
+    done = n_steps
+    record = history.size > n_steps
+    if record:
+        history[0] = np.max(np.abs(u))
     for step in range(n_steps):
         t = step * dt
         positions(s0, h0, t, x, b1)
@@ -273,6 +287,26 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):
             count += _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un)
         else:
             count += _model2_update(xe, ue, hce, hse, cx, R, mu, scheme, dt, f, un, fields)
+        umax = 0.0
+        blown = False
+        for j in range(n):
+            a = abs(un[j])
+            if not a <= bound:                  # NaN fails every comparison
+                blown = True
+                break
+            umax = max(umax, a)
+        if blown:
+            unstable = step + 1
+            if np.all(np.isfinite(un)):         # U^k is finite: keep it
+                u, un = un, u
+                done = step + 1
+            else:                               # keep the last finite iterate U^{k-1}
+                done = step
+            if record:
+                history[done] = np.max(np.abs(u))
+            break
+        if record:
+            history[step + 1] = umax
         u, un = un, u
-    positions(s0, h0, n_steps * dt, x, b1)
-    return x, u, count
+    positions(s0, h0, done * dt, x, b1)
+    return x, u, count, unstable, done
