@@ -26,16 +26,68 @@ def lsq_order(x, err) -> float:
     return float(np.polyfit(np.log(x), np.log(err), 1)[0])
 
 
-def series_rows(series: dict, x, err, expected: float, window: tuple[float, float],
-                x_name: str) -> list[dict]:
-    """Rows of one series of a rate table. ``window`` bounds the least-squares order."""
+def scatter(orders) -> float:
+    """Back-and-forth of successive observed orders: sum |p_{i+1} - p_i| - |p_last - p_first|.
+
+    Zero for any monotone sequence (a pre-asymptotic approach to the order is a
+    trend, not scatter); twice the total size of the reversals otherwise, e.g.
+    1.0, 1.6, 0.9 -> 1.2."""
+    p = np.asarray(orders, float)
+    if p.size < 3:
+        return 0.0
+    return float(np.sum(np.abs(np.diff(p))) - abs(p[-1] - p[0]))
+
+
+def verdict(x, err, expected: float, window: tuple[float, float], status=None) -> tuple[bool, str]:
+    """Pass/fail of one series and the reason of a failure ("" on pass).
+
+    A series passes only when every level is a valid run (``status`` "ok" or absent),
+    every error is finite and positive, the least-squares order lies in ``window``,
+    the error decreases from each level to the next when the claim says it must
+    (``expected > 0``), and the successive observed orders do not scatter beyond the
+    window's width (:func:`scatter`).  A pre-asymptotic series that approaches its
+    order monotonically (1.75, 1.41, 1.15, 1.04, 1.01) passes; errors 0.23, 0.82, 0.06
+    (orders -1.8, 3.7) fail however the least-squares fit lands."""
     x, err = np.asarray(x, float), np.asarray(err, float)
-    order = np.concatenate([[np.nan], observed_orders(x, err)])
+    lo, hi = window
+    if status is not None:
+        bad = [i for i, s in enumerate(status) if str(s) != "ok"]
+        if bad:
+            return False, f"level {bad[0]}: {status[bad[0]]}"
+    if not np.all(np.isfinite(err)):
+        i = int(np.flatnonzero(~np.isfinite(err))[0])
+        return False, f"non-finite error at level {i}"
+    if np.any(err <= 0):
+        return False, f"non-positive error at level {int(np.flatnonzero(err <= 0)[0])}"
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return False, "no window stated"
     fit = lsq_order(x, err)
-    ok = bool(window[0] <= fit <= window[1])
+    if expected > 0 and err.size > 1:
+        up = np.flatnonzero(err[1:] >= err[:-1])
+        if up.size:
+            return False, f"error not decreasing from level {int(up[0])} to {int(up[0]) + 1}"
+    z = scatter(observed_orders(x, err))
+    if z > hi - lo:
+        return False, f"observed orders scatter by {z:.3g} > window width {hi - lo:.3g}"
+    if not lo <= fit <= hi:
+        return False, f"least-squares order {fit:.3g} outside [{lo:g}, {hi:g}]"
+    return True, ""
+
+
+def series_rows(series: dict, x, err, expected: float, window: tuple[float, float],
+                x_name: str, status=None) -> list[dict]:
+    """Rows of one series of a rate table; ``pass`` and ``reason`` from :func:`verdict`.
+
+    ``window`` bounds the least-squares order; ``status`` (optional, one per level)
+    marks runs that stopped early ("unstable at step k"), which fail the series."""
+    x, err = np.asarray(x, float), np.asarray(err, float)
+    with np.errstate(all="ignore"):
+        order = np.concatenate([[np.nan], observed_orders(x, err)])
+        fit = lsq_order(x, err) if np.all(np.isfinite(err) & (err > 0)) else np.nan
+    ok, reason = verdict(x, err, expected, window, status)
     return [{**series, "level": i, "x_name": x_name, "x": x[i], "error": err[i],
              "observed_order": order[i], "lsq_order": fit, "expected_order": expected,
-             "window_low": window[0], "window_high": window[1], "pass": ok}
+             "window_low": window[0], "window_high": window[1], "pass": ok, "reason": reason}
             for i in range(len(x))]
 
 

@@ -21,6 +21,7 @@ def rate_table(ds: xr.Dataset) -> pd.DataFrame:
             for s in ds.scheme.values:
                 sel = {k: v for k, v in (("model", m), ("path", p), ("scheme", s)) if v is not None}
                 e = ds.error.sel(sel).values
+                status = ds.status.sel(sel).values if "status" in ds else None
                 if p is None:
                     x, xname = ds.h.values, "h"
                 else:
@@ -28,7 +29,7 @@ def rate_table(ds: xr.Dataset) -> pd.DataFrame:
                     x, xname = np.maximum(ds.h.values, d), "max(h, delta)"
                 series = {"model": m, "path": p, "scheme": int(s)}
                 series = {k: v for k, v in series.items() if v is not None}
-                for r in series_rows(series, x, e, 1.0, ORDER_WINDOW, xname):
+                for r in series_rows(series, x, e, 1.0, ORDER_WINDOW, xname, status):
                     r["N"] = int(ds.N.values[r["level"]])
                     rows.append(r)
     return pd.DataFrame(rows)
