@@ -70,7 +70,7 @@ def verdict(x, err, expected: float, window: tuple[float, float], status=None) -
     if z > hi - lo:
         return False, f"observed orders scatter by {z:.3g} > window width {hi - lo:.3g}"
     if not lo <= fit <= hi:
-        return False, f"least-squares order {fit:.3g} outside [{lo:g}, {hi:g}]"
+        return False, f"least-squares order {fit:.4g} outside [{lo:g}, {hi:g}]"
     return True, ""
 
 

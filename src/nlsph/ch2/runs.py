@@ -113,7 +113,8 @@ def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_
     x0 = h * np.arange(N)
     t0 = time.perf_counter()
     x, u, count, unstable, done = simulate(x0, np.cos(x0), steps, dt, 1 if model == "I" else 2, scheme,
-                                           R, kernel.code, sources.MU, coef, sources.FIELDS, BLOWUP)
+                                           R, kernel.code, sources.MU, coef, sources.FIELDS, BLOWUP,
+                                           np.empty(0))
     wall = time.perf_counter() - t0
     err = float(np.max(np.abs(u - np.cos(x - done * dt))))
     return {"error": err, "dt": dt, "n_steps": steps, "interactions": count, "run_time": wall,
@@ -125,8 +126,6 @@ def _warmup():
     for model, code in ((1, 0), (2, 2)):
         simulate(np.linspace(0, 6, 8), np.zeros(8), 1, 0.01, model, 1, 0.5, code, 1.0,
                  np.zeros((2, 3, 3), complex), sources.FIELDS, BLOWUP, np.zeros(2))
-        simulate(np.linspace(0, 6, 8), np.zeros(8), 1, 0.01, model, 1, 0.5, code, 1.0,
-                 np.zeros((2, 3, 3), complex), sources.FIELDS, BLOWUP)
 
 
 def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:

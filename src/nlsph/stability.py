@@ -1,0 +1,57 @@
+"""Verdicts of the stress experiments: one case table per result, and the combined table.
+
+Every stress experiment stores, besides its own arrays, a ``case`` dimension with
+``case_parameter`` (what was varied), ``case_value`` (its value, or the critical
+value found), ``verdict`` ("stable" / "unstable at ..."), ``measure`` and
+``measure_name`` (what was measured).  :func:`case_variables` builds them (used by
+the experiments); :func:`table` and :func:`stability` turn results into rows
+(experiment, case, parameter, value, verdict, measure, measure_name).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+COLUMNS = ["experiment", "case", "parameter", "value", "verdict", "measure", "measure_name"]
+
+
+def case_variables(cases: list[dict]) -> dict:
+    """Data variables on dim ``case`` from dicts with keys case, parameter, value, verdict, measure, measure_name."""
+    def col(key, dtype=object):
+        return np.array([c[key] for c in cases], dtype=dtype)
+
+    return {
+        "case_parameter": ("case", col("parameter").astype(str), {"long_name": "parameter varied", "units": "1"}),
+        "case_value": ("case", col("value", float), {"long_name": "its value (or the critical value found)",
+                                                     "units": "1"}),
+        "verdict": ("case", col("verdict").astype(str), {"long_name": "stable / unstable at ...", "units": "1"}),
+        "measure": ("case", col("measure", float), {"long_name": "measured quantity (see measure_name)",
+                                                    "units": "1"}),
+        "measure_name": ("case", col("measure_name").astype(str), {"long_name": "what measure is", "units": "1"}),
+    }
+
+
+def with_cases(ds: xr.Dataset, cases: list[dict]) -> xr.Dataset:
+    """``ds`` with the case variables and a coordinate ``case`` (the case labels)."""
+    out = ds.assign(case_variables(cases))
+    out = out.assign_coords(case=("case", np.array([c["case"] for c in cases]).astype(str)))
+    n_unstable = sum(not str(c["verdict"]).startswith("stable") for c in cases)
+    out.attrs["verdict_summary"] = f"{len(cases) - n_unstable} of {len(cases)} cases stable"
+    return out
+
+
+def table(ds: xr.Dataset) -> pd.DataFrame:
+    """Rows (experiment, case, parameter, value, verdict, measure, measure_name) of one stress result."""
+    name = ds.attrs.get("experiment", ds.attrs.get("stress_experiment", ""))
+    df = pd.DataFrame({"experiment": name, "case": ds.case.values.astype(str),
+                       "parameter": ds.case_parameter.values.astype(str),
+                       "value": ds.case_value.values, "verdict": ds.verdict.values.astype(str),
+                       "measure": ds.measure.values, "measure_name": ds.measure_name.values.astype(str)})
+    return df[COLUMNS]
+
+
+def stability(*datasets: xr.Dataset) -> pd.DataFrame:
+    """All stress verdicts in one table (``results/tables/stability.csv``)."""
+    return pd.concat([table(ds) for ds in datasets], ignore_index=True)
