@@ -36,6 +36,38 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [320, 640, 1280, 2560]
     c_dt: 0.125
+  # --- stress tests (issue 12): blow-ups are results, never pipeline failures
+  stress_cfl:            # dt/dt_bound 0.5, 1, 2, ... then bisection; step-matrix thresholds
+    models: ["I", "II"]
+    horizons: [fixed, "4h", sqrt_h, h2]
+    delta: 0.2
+    N: [80, 160, 320]
+    ratios: [0.5, 1, 2, 4, 8, 16]
+    r_max: 256
+    n_bisect: 6
+    times: [0.0, 1.0]
+  stress_long_time:      # T = 20 against (1 + dt ||c'||)^n
+    models: ["I", "II"]
+    horizons: [fixed, sqrt_h, h2]
+    N: 160
+    times: [1, 2, 4, 6, 8, 12, 20]
+    c_dt: {"I": 0.25, "II": 0.125}
+  stress_disorder:       # x0_j = (j + a xi_j) h, seeded
+    models: ["I", "II"]
+    horizons: [fixed, "4h"]
+    amplitudes: [0.0, 0.1, 0.2, 0.4]
+    seeds: [0, 1]
+    N: [160, 320, 640]
+    c_dt: {"I": 0.25, "II": 0.125}
+  stress_horizon:        # delta = h^2/10 and delta = 1
+    models: ["I", "II"]
+    N: [80, 160, 320, 640]
+    c_dt: {"I": 0.25, "II": 0.125}
+  stress_viscosity:      # Model II, mu = f ||c - b||_inf
+    horizons: [fixed, sqrt_h]
+    N: [80, 160, 320]
+    mu_factors: [1.0, 0.75, 0.5, 0.25, 0.0]
+    c_dt: 0.125
 ch4_1d:
   dirichlet_1d:          # Props 9-11: error(method, delta), discretization_error(method, delta)
     deltas: [0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625]
@@ -57,6 +89,13 @@ ch4_1d:
     kernels: [constant, linear]
     n_xi: 300
     n_bulk: 2001
+  # --- stress test (issue 12)
+  stress_boundary:       # end nodes at eps h from the boundary
+    methods: [proposed, constant, morris, morris_capped]
+    kernel: constant
+    deltas: [0.1, 0.05]
+    m: 8
+    eps: [0.5, 1.0e-1, 1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
 ch3:
   symbol_bounds:         # Theorem 7 / Lemma 10: |lam| bounds vs delta, half disk vs full disk vs G*
     kernels: [constant, linear, frac1, frac1.5]
@@ -116,6 +155,14 @@ ch3:
     path_delta0: 0.4
     path_N0: 8
     path_levels: 5
+  # --- stress test (issue 12)
+  stress_coercivity:     # full-disk (3.1) against half-disk (3.2) gradient, Stokes and Navier
+    kernels: [constant, linear, "frac1.5"]
+    N: [16, 32, 64, 128]
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025]
+    mu: 1.0
+    lame_lambda: 1.0
+    n_angle_over_pi: 0.0
 ch4_2d:
   dirichlet_2d_table:    # §4.2.1 bracket, eps = delta/3, last delta 0.0125 (notes item 25)
     deltas: [0.1, 0.05, 0.025, 0.0125]

@@ -35,6 +35,38 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [160, 320, 640]
     c_dt: 0.125
+  # --- stress tests (issue 12), reduced
+  stress_cfl:
+    models: ["I", "II"]
+    horizons: [fixed, h2]
+    delta: 0.2
+    N: [40, 80]
+    ratios: [0.5, 1, 2, 4, 8, 16]
+    r_max: 64
+    n_bisect: 4
+    times: [0.0, 1.0]
+  stress_long_time:
+    models: ["I", "II"]
+    horizons: [fixed, h2]
+    N: 64
+    times: [1, 4, 10]
+    c_dt: {"I": 0.25, "II": 0.125}
+  stress_disorder:
+    models: ["I", "II"]
+    horizons: ["4h"]
+    amplitudes: [0.0, 0.4]
+    seeds: [0]
+    N: [80, 160, 320]
+    c_dt: {"I": 0.25, "II": 0.125}
+  stress_horizon:
+    models: ["I", "II"]
+    N: [80, 160, 320]
+    c_dt: {"I": 0.25, "II": 0.125}
+  stress_viscosity:
+    horizons: [fixed]
+    N: [80, 160]
+    mu_factors: [1.0, 0.0]
+    c_dt: 0.125
 ch4_1d:
   dirichlet_1d:
     deltas: [0.1, 0.05, 0.025, 0.0125]
@@ -56,6 +88,13 @@ ch4_1d:
     kernels: [constant, linear]
     n_xi: 60
     n_bulk: 201
+  # --- stress test (issue 12), reduced
+  stress_boundary:
+    methods: [proposed, morris, morris_capped]
+    kernel: constant
+    deltas: [0.1]
+    m: 8
+    eps: [0.5, 1.0e-3, 1.0e-6]
 ch3:
   symbol_bounds:
     kernels: [constant, frac1]
@@ -115,6 +154,14 @@ ch3:
     path_delta0: 0.4
     path_N0: 8
     path_levels: 3
+  # --- stress test (issue 12), reduced
+  stress_coercivity:
+    kernels: [constant]
+    N: [16, 32]
+    delta: [0.4, 0.1]
+    mu: 1.0
+    lame_lambda: 1.0
+    n_angle_over_pi: 0.0
 ch4_2d:
   dirichlet_2d_table:
     deltas: [0.1, 0.05, 0.025, 0.0125]

@@ -2,7 +2,8 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: Chapter 2 experiments (thesis section 2.3); one block per experiment rule.
 type: object
 propertyNames:
-  enum: [model1_fixed, model1_ac, model2_fixed, model2_ac, model_comparison]
+  enum: [model1_fixed, model1_ac, model2_fixed, model2_ac, model_comparison,
+         stress_cfl, stress_long_time, stress_disorder, stress_horizon, stress_viscosity]
 additionalProperties:
   type: object
   additionalProperties: false
@@ -35,3 +36,70 @@ additionalProperties:
     c_dt: {type: number, exclusiveMinimum: 0, description: "dt = T / ceil(T / (c_dt h))"}
     T: {type: number, exclusiveMinimum: 0, default: 1.0}
     allow_unstable: {type: boolean, default: false}
+# --- stress experiments (issue 12): their own blocks (the paper-run block above is additionalProperties)
+properties:
+  stress_cfl:
+    type: object
+    additionalProperties: false
+    required: [models, horizons, N, ratios]
+    properties:
+      models: {type: array, minItems: 1, uniqueItems: true, items: {enum: ["I", "II"]}}
+      horizons: {type: array, minItems: 1, uniqueItems: true, items: {enum: [fixed, "4h", sqrt_h, h2]}}
+      delta: {type: number, exclusiveMinimum: 0, default: 0.2}
+      N: {type: array, minItems: 1, items: {type: integer, minimum: 8}}
+      ratios: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0},
+               description: "dt / dt_bound tried first (then doubling to r_max, then bisection)"}
+      r_max: {type: number, exclusiveMinimum: 0, default: 256}
+      n_bisect: {type: integer, minimum: 0, default: 6}
+      times: {type: array, minItems: 1, items: {type: number, minimum: 0},
+              description: "times at which the step matrix is frozen"}
+      scheme: {enum: [1, 2], default: 1}
+      T: {type: number, exclusiveMinimum: 0, default: 1.0}
+  stress_long_time:
+    type: object
+    additionalProperties: false
+    required: [models, horizons, N, times, c_dt]
+    properties:
+      models: {type: array, minItems: 1, uniqueItems: true, items: {enum: ["I", "II"]}}
+      horizons: {type: array, minItems: 1, uniqueItems: true, items: {enum: [fixed, "4h", sqrt_h, h2]}}
+      delta: {type: number, exclusiveMinimum: 0, default: 0.2}
+      N: {type: integer, minimum: 8}
+      times: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0}}
+      c_dt: {type: object, additionalProperties: {type: number, exclusiveMinimum: 0},
+             description: "dt/h per model, e.g. {I: 0.25, II: 0.125}"}
+      scheme: {enum: [1, 2], default: 1}
+  stress_disorder:
+    type: object
+    additionalProperties: false
+    required: [models, horizons, amplitudes, seeds, N, c_dt]
+    properties:
+      models: {type: array, minItems: 1, uniqueItems: true, items: {enum: ["I", "II"]}}
+      horizons: {type: array, minItems: 1, uniqueItems: true, items: {enum: [fixed, "4h", sqrt_h, h2]}}
+      delta: {type: number, exclusiveMinimum: 0, default: 0.2}
+      amplitudes: {type: array, minItems: 1, items: {type: number, minimum: 0},
+                   description: "perturbation of the initial positions in units of h"}
+      seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
+      N: {type: array, minItems: 2, items: {type: integer, minimum: 8}}
+      c_dt: {type: object, additionalProperties: {type: number, exclusiveMinimum: 0}}
+      scheme: {enum: [1, 2], default: 1}
+  stress_horizon:
+    type: object
+    additionalProperties: false
+    required: [models, N, c_dt]
+    properties:
+      models: {type: array, minItems: 1, uniqueItems: true, items: {enum: ["I", "II"]}}
+      N: {type: array, minItems: 2, items: {type: integer, minimum: 8}}
+      c_dt: {type: object, additionalProperties: {type: number, exclusiveMinimum: 0}}
+      scheme: {enum: [1, 2], default: 1}
+  stress_viscosity:
+    type: object
+    additionalProperties: false
+    required: [horizons, N, mu_factors, c_dt]
+    properties:
+      horizons: {type: array, minItems: 1, uniqueItems: true, items: {enum: [fixed, "4h", sqrt_h, h2]}}
+      delta: {type: number, exclusiveMinimum: 0, default: 0.2}
+      N: {type: array, minItems: 2, items: {type: integer, minimum: 8}}
+      mu_factors: {type: array, minItems: 1, items: {type: number, minimum: 0},
+                   description: "mu / ||c - b||_inf"}
+      c_dt: {type: number, exclusiveMinimum: 0}
+      scheme: {enum: [1, 2], default: 1}

@@ -116,3 +116,16 @@ properties:
       path_delta0: {type: number, exclusiveMinimum: 0}
       path_N0: {type: integer, minimum: 4, multipleOf: 2}
       path_levels: {type: integer, minimum: 2}
+  # --- stress experiment (issue 12)
+  stress_coercivity:
+    type: object
+    additionalProperties: false
+    required: [kernels, N, delta]
+    properties:
+      kernels: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/kernel"}}
+      N: {type: array, minItems: 1, items: {$ref: "#/$defs/grid"}}
+      delta: {$ref: "#/$defs/deltas"}
+      mu: {type: number, exclusiveMinimum: 0, default: 1.0}
+      lame_lambda: {type: number, default: 1.0}
+      n_angle_over_pi: {type: number, minimum: 0, maximum: 2, default: 0.0}
+      seed: {type: integer, minimum: 0, default: 0}

@@ -4,7 +4,7 @@ description: >
   The experiments' check() adds: 0 < delta < 1/2, m/delta an integer, nested m levels.
 type: object
 propertyNames:
-  enum: [dirichlet_1d, dirichlet_1d_hypotheses, dirichlet_1d_truncation]
+  enum: [dirichlet_1d, dirichlet_1d_hypotheses, dirichlet_1d_truncation, stress_boundary]
 $defs:
   deltas:
     type: array
@@ -65,3 +65,15 @@ properties:
       n_xi: {type: integer, minimum: 10, default: 300, description: "profile points on xi = x/delta in (0, 3]"}
       n_bulk: {type: integer, minimum: 10, default: 2001}
       beta_max: {$ref: "#/$defs/beta_max"}
+  # --- stress experiment (issue 12)
+  stress_boundary:
+    type: object
+    additionalProperties: false
+    required: [methods, deltas, m, eps]
+    properties:
+      methods: {type: array, minItems: 1, uniqueItems: true, items: {enum: [proposed, constant, morris, morris_capped]}}
+      kernel: {enum: [constant, linear], default: constant}
+      deltas: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}}
+      m: {type: integer, minimum: 4, description: "delta / h"}
+      eps: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0, maximum: 0.5},
+            description: "distance of the end nodes from the boundary in units of h (first: reference)"}

@@ -37,6 +37,13 @@ CHAPTERS = [Chapter(
         _exp("spectral_modes", "Fourier discretisation: error against N and the joint path", (
             Figure("fig3_spectral", F + "fig3_spectral",
                    "Fourier discretisation: error against N at fixed delta and on the joint path."),)),
+        # --- stress test (issue 12)
+        Experiment("stress_coercivity",
+                   tables=(Table("stress_coercivity", "nlsph.stability:table",
+                                 "stress_coercivity: verdicts (issue 12 stress test)"),),
+                   figures=(Figure("fig_stress_coercivity", "nlsph.stress_figures:stress_coercivity",
+                                   "Theorem 7: min |lambda| and the Navier error against N delta, half-disk "
+                                   "against full-disk gradient (constant kernel: full disk breaks)."),)),
     ),
     summaries=(Summary("benchmark_ch3", "nlsph.ch3.benchmark:benchmark_table", "results/benchmarks/ch3.csv"),),
 )]

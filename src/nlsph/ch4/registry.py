@@ -6,6 +6,8 @@ T1 = "nlsph.ch4.dirichlet1d.tables:"
 F1 = "nlsph.ch4.dirichlet1d.figures:"
 T2 = "nlsph.ch4.dirichlet2d.tables:"
 F2 = "nlsph.ch4.dirichlet2d.figures:"
+STRESS = ("stress_cfl", "stress_long_time", "stress_disorder", "stress_horizon", "stress_viscosity",
+          "stress_coercivity", "stress_boundary")
 
 CHAPTERS = [
     Chapter(
@@ -32,6 +34,16 @@ CHAPTERS = [
                                      "Chapter 4, 1D: truncation error (Lemma 20), bulk and layer"),),
                        figures=(Figure("fig4_truncation", F1 + "fig4_truncation",
                                        "Lemma 20: truncation error in the bulk and in the boundary layer."),)),
+            # --- stress test (issue 12); also owns the combined stability table of all stress results
+            Experiment("stress_boundary",
+                       tables=(Table("stress_boundary", "nlsph.stability:table",
+                                     "stress_boundary: verdicts (issue 12 stress test)"),
+                               Table("stability", "nlsph.stability:stability",
+                                     "Stress tests of numerical stability (issue 12): every verdict",
+                                     inputs=STRESS)),
+                       figures=(Figure("fig_stress_boundary", "nlsph.stress_figures:stress_boundary",
+                                       "Section 4.1: condition number, ||M^-1|| and error against the end-node "
+                                       "distance from the wall; Morris (no cap) ill-conditioned like 1/distance."),)),
         ),
     ),
     Chapter(

@@ -22,7 +22,7 @@ def check(name: str, cfg: dict) -> None:
             raise ValueError("delta needs at least two values to fit an order")
         if any(d >= 2 * np.pi for d in deltas):
             raise ValueError(f"delta={max(deltas)} must be smaller than the cell length 2*pi")
-    lames = cfg.get("lame_lambda", [])
+    lames = np.atleast_1d(cfg.get("lame_lambda", []))   # a list, or one value (stress_coercivity)
     mu = cfg.get("mu", 1.0)
     for lam in lames:
         if lam + 2 * mu <= 0:

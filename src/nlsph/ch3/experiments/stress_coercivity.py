@@ -18,10 +18,26 @@ import xarray as xr
 from ... import stability
 from .. import fields, solvers, symbols
 from ..fields import l2sq
-from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
+from ..kernels import REGISTRY
 
 THESIS = "Theorem 7 (half-disk coercivity) against the full-disk gradient (3.1); (3.11), (3.21)"
 COERCIVE = 0.5          # min |lam| below this: the gradient is called non-coercive at that (N, delta)
+
+
+def check(name: str, cfg: dict) -> None:
+    """Registered kernels, delta below the cell length, lame_lambda + 2 mu > 0."""
+    for k in cfg["kernels"]:
+        if k not in REGISTRY:
+            raise ValueError(f"kernel {k!r} is not registered (known: {sorted(REGISTRY)})")
+    if max(cfg["delta"]) >= 2 * np.pi:
+        raise ValueError(f"delta={max(cfg['delta'])} must be smaller than the cell length 2*pi")
+    if cfg.get("lame_lambda", 1.0) + 2 * cfg.get("mu", 1.0) <= 0:
+        raise ValueError(f"lame_lambda={cfg.get('lame_lambda')} violates lame_lambda + 2 mu > 0")
+
+
+def estimate(cfg: dict) -> dict:
+    """A few dozen complex arrays over the N x N modes."""
+    return {"mem_mb": 300 + max(cfg["N"]) ** 2 * 2000 / 1e6, "runtime": 2}
 
 
 def broadband_force(N: int, seed: int = 0) -> np.ndarray:

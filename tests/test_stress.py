@@ -1,0 +1,138 @@
+"""Issue 12: blow-ups end cleanly with a recorded status; rate verdicts cannot hide failure."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from nlsph.ch2 import runs, sources, tables
+from nlsph.ch2.schemes import simulate
+from nlsph.health import check_finite
+from nlsph.rates import scatter, series_rows, verdict
+
+
+def test_blowup_ends_cleanly_with_status_and_finite_errors():
+    """The issue's case: Model I, T = 20, c_dt = 4 (29x the Lemma-2 bound e^-20/mu... and 14x that of T = 1)."""
+    cfg = {"model": "I", "kernel": "singular", "schemes": [1], "delta": 0.2, "N": [40, 80],
+           "c_dt": 4.0, "T": 20.0, "allow_unstable": True}
+    ds = runs.run(cfg)
+    status = ds.status.values.ravel()
+    assert all(s.startswith("unstable at step ") for s in status), status
+    steps = ds.unstable_step.values.ravel()
+    assert np.all((steps > 0) & (steps <= ds.n_steps.values))
+    assert [int(s.rsplit(" ", 1)[1]) for s in status] == list(steps)
+    assert np.all(np.isfinite(ds.error.values))            # no silent NaN / 1e229
+    rows = tables.rate_table(ds)
+    assert not rows["pass"].any()
+    assert rows.reason.str.startswith("level 0: unstable at step").all()
+
+
+def test_blowup_check_leaves_stable_runs_bit_identical():
+    N, h = 64, 2 * math.pi / 64
+    x0 = h * np.arange(N)
+    coef = runs.source_coefficients("II", "bspline", 1, 0.2, False)
+    args = (x0, np.cos(x0), 100, 0.1 * h, 2, 1, 0.2, 2, sources.MU, coef, sources.FIELDS)
+    _, u1, c1, s1, d1 = simulate(*args, 1e300, np.empty(0))
+    _, u2, c2, s2, d2 = simulate(*args, 2.0, np.full(101, np.nan))
+    assert s1 == s2 == -1 and d1 == d2 == 100 and c1 == c2
+    assert np.array_equal(u1, u2)
+
+
+def test_blowup_reports_first_step_past_bound():
+    """Classical upwinding (delta << h) at 3x its CFL limit grows by >= 5 per step on a sawtooth."""
+    N = 32
+    h = 2 * math.pi / N
+    x0 = h * np.arange(N)
+    u0 = 1e-3 * (-1.0) ** np.arange(N)
+    hist = np.full(201, np.nan)
+    c = 0.5
+    _, u, _, k, done = simulate(x0, u0, 200, 3 * h / c, 1, 1, 1e-4, 0, c, np.zeros((2, 3, 3), complex),
+                                np.array([c, 0.0, 0.0]), 1.0, hist)
+    # sawtooth amplification |1 - 2 nu| = 5 per step: 1e-3 * 5^k > 1 first at k = 5
+    assert k == 5 and done == 5
+    assert np.max(np.abs(u)) > 1.0 and np.all(np.isfinite(u))
+    assert np.allclose(hist[:6], 1e-3 * 5.0 ** np.arange(6), rtol=1e-9)
+    assert np.all(np.isnan(hist[7:]))
+
+
+H = 2 * np.pi / np.array([160, 320, 640, 1280])
+
+
+def test_verdict_non_finite_fails_with_reason():
+    ok, why = verdict(H, [0.1, 0.05, np.nan, 0.01], 1.0, (0.8, 1.2))
+    assert not ok and why == "non-finite error at level 2"
+    rows = series_rows({"s": 1}, H, [0.1, 0.05, np.inf, 0.01], 1.0, (0.8, 1.2), "h")
+    assert not any(r["pass"] for r in rows) and rows[0]["reason"] == "non-finite error at level 2"
+
+
+def test_verdict_non_monotone_fails():
+    """The issue's Model II at c_dt = 8: errors 0.231, 0.815, 0.061."""
+    ok, why = verdict(H[:3], [0.231, 0.815, 0.061], 1.0, (0.8, 1.2))
+    assert not ok and why == "error not decreasing from level 0 to 1"
+
+
+def test_verdict_zigzag_scatter_fails_even_with_good_fit():
+    # orders 1.0, 1.6, 0.9: total variation 1.3 minus net change 0.1 = 1.2 > window width 0.4
+    e = [1.0]
+    for p in (1.0, 1.6, 0.9):
+        e.append(e[-1] / 2 ** p)
+    assert scatter([1.0, 1.6, 0.9]) == pytest.approx(1.2)
+    ok, why = verdict(H, e, 1.0, (0.8, 1.2))
+    assert not ok and why.startswith("observed orders scatter by 1.2 > window width 0.4")
+
+
+@pytest.mark.parametrize("orders,passes", [((0.74, 0.89, 0.94), True), ((1.24, 1.07, 1.02, 1.005), True),
+                                           ((0.63, 0.84, 0.91), False), ((1.75, 1.41, 1.15, 1.04, 1.01), False)])
+def test_verdict_honest_monotone_series_are_not_scatter(orders, passes):
+    """Archived honest series (Model I fixed horizon; ch3 Stokes/Navier pre-asymptotic): a monotone
+    approach to the order is no scatter; they pass, or fail only on the least-squares window as before."""
+    e = [1.0]
+    for p in orders:
+        e.append(e[-1] / 2 ** p)
+    x = 2.0 ** -np.arange(len(e))
+    assert scatter(orders) == pytest.approx(0.0, abs=1e-12)
+    ok, why = verdict(x, e, 1.0, (0.8, 1.25))
+    assert ok == passes
+    assert why == "" if passes else why.startswith("least-squares order")
+
+
+def test_check_finite_counts_and_status():
+    ds = xr.Dataset({"e": ("n", [1.0, np.nan, np.inf]), "p": ("n", [np.nan, 1.0, 2.0]),
+                     "s": ("n", ["a", "b", "c"])})
+    check_finite(ds, allowed=("p",))
+    assert ds.e.attrs["nonfinite_count"] == 2 and ds.p.attrs["nonfinite_count"] == 1
+    assert ds.attrs["health_status"] == "nonfinite: e (2)"
+    assert check_finite(xr.Dataset({"e": ("n", [1.0])})).attrs["health_status"] == "ok"
+
+
+def test_stress_horizon_end_to_end():
+    """delta = h^2/10: classical upwinding, order 1 to the local solution; delta = 1 with the local
+    source: the O(delta) model error, order 0 (window +-0.2); with the nonlocal source: order 1."""
+    from nlsph.ch2.experiments import stress_horizon
+    from nlsph.stability import table
+    ds = stress_horizon.run({"models": ["I", "II"], "N": [80, 160, 320], "c_dt": {"I": 0.25, "II": 0.125}})
+    df = table(ds)
+    assert list(df.columns) == ["experiment", "case", "parameter", "value", "verdict", "measure", "measure_name"]
+    assert (df.experiment == "stress_horizon").all() and len(df) == 6
+    assert df.verdict.str.startswith("stable").all()
+    order = dict(zip(df.case, df.measure))
+    for m in ("I", "II"):
+        assert 0.8 <= order[f"Model {m}, h2_10, local source"] <= 1.2
+        assert 0.8 <= order[f"Model {m}, one, nonlocal source"] <= 1.2
+        assert abs(order[f"Model {m}, one, local source"]) <= 0.2
+    for v in ds.data_vars.values():
+        assert "long_name" in v.attrs and "units" in v.attrs
+
+
+def test_stress_boundary_morris_conditioning_grows_like_inverse_distance():
+    from nlsph.ch4.experiments import stress_boundary
+    ds = stress_boundary.run({"methods": ["proposed", "morris", "morris_capped"], "deltas": [0.1], "m": 8,
+                              "eps": [1e-3, 1e-6]})
+    c = ds.condition.sel(delta=0.1)
+    ratio = {m: float(c.sel({"method": m, "eps": 1e-6}) / c.sel({"method": m, "eps": 1e-3}))
+             for m in ("proposed", "morris", "morris_capped")}
+    assert 500 < ratio["morris"] < 2000                      # A ~ 1/d at the end nodes
+    assert ratio["proposed"] == pytest.approx(1.0, rel=0.05)
+    assert ratio["morris_capped"] == pytest.approx(1.0, rel=0.05)
+    assert np.all(np.isfinite(ds.error.values)) and np.all(ds.error.values < 0.2)
