@@ -14,6 +14,11 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .health import check_finite
+
+# NaN / inf that mean something: padding after a run stopped, "no blow-up up to r_max"
+PLACEHOLDERS = ("max_norm", "ratio_blowup", "dt_over_critical", "error", "stop_time")
+
 COLUMNS = ["experiment", "case", "parameter", "value", "verdict", "measure", "measure_name"]
 
 
@@ -39,7 +44,7 @@ def with_cases(ds: xr.Dataset, cases: list[dict]) -> xr.Dataset:
     out = out.assign_coords(case=("case", np.array([c["case"] for c in cases]).astype(str)))
     n_unstable = sum(not str(c["verdict"]).startswith("stable") for c in cases)
     out.attrs["verdict_summary"] = f"{len(cases) - n_unstable} of {len(cases)} cases stable"
-    return out
+    return check_finite(out, allowed=PLACEHOLDERS)
 
 
 def table(ds: xr.Dataset) -> pd.DataFrame:
