@@ -17,7 +17,7 @@ import xarray as xr
 from .health import check_finite
 
 # NaN / inf that mean something: padding after a run stopped, "no blow-up up to r_max"
-PLACEHOLDERS = ("max_norm", "ratio_blowup", "dt_over_critical", "error", "stop_time")
+PLACEHOLDERS = ("max_norm", "ratio_blowup", "dt_over_critical")
 
 COLUMNS = ["experiment", "case", "parameter", "value", "verdict", "measure", "measure_name"]
 
