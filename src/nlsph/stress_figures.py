@@ -116,7 +116,7 @@ def stress_boundary(ds):
     for k, m in enumerate(ds.method.values):
         s = ds.sel({"method": m, "delta": d})
         axes[0].loglog(ds.eps, s.condition, marker=MARK[k], label=str(m))
-        axes[1].loglog(ds.eps, s.inverse_norm, marker=MARK[k], label=str(m))
+        axes[1].semilogx(ds.eps, s.inverse_norm, marker=MARK[k], label=str(m))   # spans < 1 decade
         axes[2].loglog(ds.eps, s.error, marker=MARK[k], label=str(m))
     axes[0].set(xlabel=r"distance / h", ylabel="condition number (2-norm)", title=rf"1D, $\delta = {d:g}$")
     axes[1].set(xlabel=r"distance / h", ylabel=r"$\|M^{-1}\|_\infty$")
