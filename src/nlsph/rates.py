@@ -107,7 +107,7 @@ def to_markdown(df: pd.DataFrame, title: str = "") -> str:
             return ("pass" if v else "FAIL") if col == "pass" else ("yes" if v else "no")
         if isinstance(v, (float, np.floating)):
             return "" if np.isnan(v) else f"{v:.4g}"
-        return str(v)
+        return str(v).replace("|", r"\|")       # a cell's |c - b| must not split the row
 
     cols = list(df.columns)
     lines = [f"# {title}", ""] if title else []
