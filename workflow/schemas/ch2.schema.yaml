@@ -2,42 +2,27 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: Chapter 2 experiments (thesis section 2.3); one block per experiment rule.
 type: object
 propertyNames:
-  enum: [model1_fixed, model1_ac, model2_fixed, model2_ac, model_comparison,
+  enum: [model1_fixed, model1_ac, model2_fixed, model2_ac, model_comparison, work_precision_ch2,
          stress_cfl, stress_long_time, stress_disorder, stress_horizon, stress_viscosity]
-additionalProperties:
-  type: object
-  additionalProperties: false
-  required: [model, kernel, schemes, N, c_dt]
-  oneOf:
-    - required: [delta]
-    - required: [paths]
-  properties:
-    model: {enum: ["I", "II"], description: "Model I (upwind kernel) or Model II (nonlocal viscosity)"}
-    kernel: {enum: [singular, bspline, bspline_onesided]}
-    schemes:
-      type: array
-      minItems: 1
-      uniqueItems: true
-      items: {enum: [1, 2], description: "1: (2.10)/(2.21) with local b'; 2: (2.12)/(2.23) fully nonlocal"}
-    delta:
-      type: number
-      exclusiveMinimum: 0
-      description: "fixed horizon: delta for Model I, delta_bar (support radius) for B-spline kernels"
-    paths:
-      type: array
-      minItems: 1
-      uniqueItems: true
-      items: {enum: ["4h", "sqrt_h", "h2"]}
-    N:
-      type: array
-      minItems: 2
-      items: {type: integer, minimum: 8}
-      description: particle numbers, h = 2 pi / N
-    c_dt: {type: number, exclusiveMinimum: 0, description: "dt = T / ceil(T / (c_dt h))"}
-    T: {type: number, exclusiveMinimum: 0, default: 1.0}
-    allow_unstable: {type: boolean, default: false}
-# --- stress experiments (issue 12): their own blocks (the paper-run block above is additionalProperties)
 properties:
+  work_precision_ch2:
+    type: object
+    additionalProperties: false
+    required: [models, schemes, paths, delta, N, c_dt]
+    properties:
+      models: {type: array, minItems: 1, uniqueItems: true, items: {enum: ["I", "II"]}}
+      schemes: {type: array, minItems: 1, uniqueItems: true, items: {enum: [1, 2]}}
+      paths: {type: array, uniqueItems: true, items: {enum: ["4h", "sqrt_h", "h2"]}}
+      delta: {type: number, exclusiveMinimum: 0, description: "fixed horizon (support radius)"}
+      N: {type: array, minItems: 2, items: {type: integer, minimum: 8}}
+      c_dt:
+        type: object
+        additionalProperties: false
+        properties: {"I": {type: number, exclusiveMinimum: 0}, "II": {type: number, exclusiveMinimum: 0}}
+      T: {type: number, exclusiveMinimum: 0}
+      repeats: {type: integer, minimum: 3, description: "timed repetitions (median and spread)"}
+      baseline_N_max: {type: integer, minimum: 0, description: "NumPy baseline on the levels N <= this"}
+  # --- stress experiments (issue 12)
   stress_cfl:
     type: object
     additionalProperties: false
@@ -103,3 +88,35 @@ properties:
                    description: "mu / ||c - b||_inf"}
       c_dt: {type: number, exclusiveMinimum: 0}
       scheme: {enum: [1, 2], default: 1}
+additionalProperties:
+  type: object
+  additionalProperties: false
+  required: [model, kernel, schemes, N, c_dt]
+  oneOf:
+    - required: [delta]
+    - required: [paths]
+  properties:
+    model: {enum: ["I", "II"], description: "Model I (upwind kernel) or Model II (nonlocal viscosity)"}
+    kernel: {enum: [singular, bspline, bspline_onesided]}
+    schemes:
+      type: array
+      minItems: 1
+      uniqueItems: true
+      items: {enum: [1, 2], description: "1: (2.10)/(2.21) with local b'; 2: (2.12)/(2.23) fully nonlocal"}
+    delta:
+      type: number
+      exclusiveMinimum: 0
+      description: "fixed horizon: delta for Model I, delta_bar (support radius) for B-spline kernels"
+    paths:
+      type: array
+      minItems: 1
+      uniqueItems: true
+      items: {enum: ["4h", "sqrt_h", "h2"]}
+    N:
+      type: array
+      minItems: 2
+      items: {type: integer, minimum: 8}
+      description: particle numbers, h = 2 pi / N
+    c_dt: {type: number, exclusiveMinimum: 0, description: "dt = T / ceil(T / (c_dt h))"}
+    T: {type: number, exclusiveMinimum: 0, default: 1.0}
+    allow_unstable: {type: boolean, default: false}

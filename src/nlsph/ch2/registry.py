@@ -57,6 +57,12 @@ CHAPTERS = [Chapter(
                                  "stress_viscosity: verdicts (issue 12 stress test)"),),
                    figures=(Figure("fig_stress_viscosity", "nlsph.stress_figures:stress_viscosity",
                                    "Lemma 6 needs mu >= ||c - b||: Model II errors for mu below it down to 0, and the constant-c maximum principle."),)),
+        Experiment("work_precision_ch2",
+                   figures=(Figure("work_precision_ch2", "nlsph.workprecision_figures:work_precision",
+                                   "Work-precision (chapter 2 particle schemes): error against the median wall time of the "
+                                   "computation per method, the baseline dashed; see tables work_precision "
+                                   "and time_to_error."),)),
     ),
-    summaries=(Summary("benchmark_ch2", "nlsph.ch2.benchmark:benchmark_table", "results/benchmarks/ch2.csv"),),
+    summaries=(Summary("benchmark_ch2", "nlsph.ch2.benchmark:benchmark_table", "results/benchmarks/ch2.csv",
+                       inputs=("model1_fixed", "model1_ac", "model2_fixed", "model2_ac", "model_comparison")),),
 )]

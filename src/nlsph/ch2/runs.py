@@ -13,6 +13,7 @@ for the B-spline kernels (notes item 4).
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from functools import lru_cache
@@ -26,6 +27,7 @@ from .kernels import get_kernel
 from .labels import EQUATIONS, PATHS
 from .schemes import simulate
 
+LOG = logging.getLogger(__name__)
 MODEL_KERNELS = {"I": ("singular", "bspline_onesided"), "II": ("bspline",)}
 
 
@@ -63,8 +65,9 @@ def check(name: str, cfg: dict) -> None:
 def estimate(cfg: dict) -> dict:
     """Memory (MB) and run time (minutes) of one chapter-2 job, for the parse-time guard.
 
-    Per run: steps = T/(c_dt h), neighbours ~ 2 delta/h + 2, a few arrays of N
-    neighbour weights; about 20 ns per particle-neighbour interaction (pessimistic)."""
+    Per run: about 40 arrays of N values plus the periodic copies (~ neighbours),
+    steps = T/(c_dt h), neighbours ~ 2 delta/h + 2, and about 20 ns per
+    particle-neighbour interaction and step (pessimistic)."""
     T, c_dt = cfg.get("T", 1.0), cfg["c_dt"]
     mem, seconds = 0.0, 0.0
     for N in cfg["N"]:
@@ -72,7 +75,7 @@ def estimate(cfg: dict) -> dict:
         deltas = [cfg["delta"]] if "delta" in cfg else [PATHS[p](h) for p in cfg["paths"]]
         for d in deltas:
             nb = 2 * d / h + 2
-            mem = max(mem, 8.0 * N * (nb + 40))
+            mem = max(mem, 8.0 * (40 * N + 4 * nb))
             seconds += len(cfg["schemes"]) * n_steps(h, c_dt, T) * N * nb * 20e-9
     return {"mem_mb": 300 + mem / 1e6, "runtime": 1 + seconds / 60}
 
@@ -146,6 +149,8 @@ def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:
                                  local=not fixed)
                 for k in out:
                     out[k][p, s, n] = r[k]
+                LOG.info("model %s %s scheme %d N=%d: error %.3e in %.2f s", model, path, scheme, N,
+                         r["error"], r["run_time"])
     steps = np.array([n_steps(hh, c_dt, T) for hh in h])
     dims = ("path", "scheme", "N")
     ds = xr.Dataset(

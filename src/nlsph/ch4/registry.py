@@ -44,6 +44,11 @@ CHAPTERS = [
                        figures=(Figure("fig_stress_boundary", "nlsph.stress_figures:stress_boundary",
                                        "Section 4.1: condition number, ||M^-1|| and error against the end-node "
                                        "distance from the wall; Morris (no cap) ill-conditioned like 1/distance."),)),
+        Experiment("work_precision_ch4_1d",
+                   figures=(Figure("work_precision_ch4_1d", "nlsph.workprecision_figures:work_precision",
+                                   "Work-precision (1D Dirichlet methods): error against the median wall time of the "
+                                   "computation per method, the baseline dashed; see tables work_precision "
+                                   "and time_to_error."),)),
         ),
     ),
     Chapter(
@@ -63,6 +68,11 @@ CHAPTERS = [
                                        "Morris and constant extension."),
                                 Figure("fig4_2d_maps", F2 + "fig4_2d_maps",
                                        "§4.2.1: maps of u_delta,h - u around the hole."))),
+        Experiment("work_precision_ch4_2d",
+                   figures=(Figure("work_precision_ch4_2d", "nlsph.workprecision_figures:work_precision",
+                                   "Work-precision (2D Dirichlet methods): error against the median wall time of the "
+                                   "computation per method, the baseline dashed; see tables work_precision "
+                                   "and time_to_error."),)),
         ),
         summaries=(Summary("benchmark_ch4_2d", "nlsph.ch4.dirichlet2d.benchmark:write_benchmark",
                            "results/benchmarks/ch4_2d.csv", inputs=("dirichlet_2d",)),),
