@@ -62,7 +62,7 @@ def test_run_ends_exactly_at_T():
 QUICK = load_config("quick.yaml")["ch2"]
 
 
-@pytest.mark.parametrize("name", [k for k in QUICK if not k.startswith("stress_")])   # stress: tests/test_stress.py
+@pytest.mark.parametrize("name", [k for k in QUICK if k.startswith("model")])   # paper runs only: stress_* and work_precision_* have their own tests
 def test_first_order_on_quick_config(name):
     """Least-squares order against h (fixed) or max(h, delta) (AC) within ORDER_WINDOW."""
     cfg = QUICK[name]
