@@ -5,7 +5,7 @@ import numba
 import numpy as np
 import pytest
 
-from nlsph.ch2 import experiments, sources
+from nlsph.ch2 import runs as experiments, sources   # experiments is a package of modules since b996f29
 from nlsph.ch2.baseline import simulate_numpy
 from nlsph.ch2.kernels import get_kernel
 from nlsph.ch2.schemes import _model1_update, model1_weights, simulate
