@@ -19,6 +19,15 @@ from .health import check_finite
 # NaN / inf that mean something: padding after a run stopped, "no blow-up up to r_max"
 PLACEHOLDERS = ("max_norm", "ratio_blowup", "dt_over_critical")
 
+COORDS = {                   # long names of the stress coordinates (units "1" unless given)
+    "case": "stress case", "model": "Model I or II (chapter 2)", "horizon": "horizon: fixed or AC path",
+    "N": "number of particles / Fourier modes per direction", "ratio": "dt / dt_bound (Lemmas 2, 6)",
+    "step": "time step n", "T": "final time", "amplitude": "perturbation amplitude / h",
+    "seed": "random seed", "case_kind": "horizon and source", "mu": "viscosity coefficient mu",
+    "scheme": "scheme of the model's subsection", "gradient": "half_disk (3.2) or full_disk (3.1)",
+    "kernel": "kernel name", "delta": "horizon delta", "method": "boundary treatment",
+    "eps": "distance of the end nodes from the boundary / h",
+}
 COLUMNS = ["experiment", "case", "parameter", "value", "verdict", "measure", "measure_name"]
 
 
@@ -42,6 +51,10 @@ def with_cases(ds: xr.Dataset, cases: list[dict]) -> xr.Dataset:
     """``ds`` with the case variables and a coordinate ``case`` (the case labels)."""
     out = ds.assign(case_variables(cases))
     out = out.assign_coords(case=("case", np.array([c["case"] for c in cases]).astype(str)))
+    for name in out.coords:
+        attrs = out[name].attrs
+        attrs.setdefault("long_name", COORDS.get(str(name), str(name)))
+        attrs.setdefault("units", "1")
     n_unstable = sum(not str(c["verdict"]).startswith("stable") for c in cases)
     out.attrs["verdict_summary"] = f"{len(cases) - n_unstable} of {len(cases)} cases stable"
     return check_finite(out, allowed=PLACEHOLDERS)
