@@ -16,8 +16,8 @@ import xarray as xr
 
 from .health import check_finite
 
-# NaN / inf that mean something: padding after a run stopped, "no blow-up up to r_max"
-PLACEHOLDERS = ("max_norm", "ratio_blowup", "dt_over_critical")
+# NaN / inf that mean something: padding after a run stopped, "no blow-up up to r_max" (inf)
+PLACEHOLDERS = ("max_norm", "ratio_blowup", "dt_over_critical", "measure")   # measure: inf = no blow-up
 
 COORDS = {                   # long names of the stress coordinates (units "1" unless given)
     "case": "stress case", "model": "Model I or II (chapter 2)", "horizon": "horizon: fixed or AC path",
