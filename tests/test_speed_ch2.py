@@ -5,7 +5,7 @@ import numba
 import numpy as np
 import pytest
 
-from nlsph.ch2 import experiments, sources
+from nlsph.ch2 import runs as experiments, sources   # experiments is a package of modules since b996f29
 from nlsph.ch2.baseline import simulate_numpy
 from nlsph.ch2.kernels import get_kernel
 from nlsph.ch2.schemes import _model1_update, model1_weights, simulate
@@ -72,7 +72,7 @@ def test_numpy_baseline_equals_compiled(model, kernel, scheme, R, local):
     x0 = h * (np.arange(N) + 0.1 * np.sin(np.arange(N)))
     args = (x0, np.cos(x0), 60, 0.25 * h / 2, 1 if model == "I" else 2, scheme, R,
             get_kernel(kernel).code, sources.MU, coef, sources.FIELDS)
-    x, u, c = simulate(*args)
+    x, u, c, *_ = simulate(*args)
     xb, ub, cb = simulate_numpy(*args)
     assert c == cb
     assert np.abs(x - xb).max() < 1e-14
