@@ -13,7 +13,7 @@ from nlsph.config import ConfigError, validate_chapter
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEMA = REPO / "workflow" / "schemas" / "ch4_2d.schema.yaml"
-MOD = "nlsph.ch4.dirichlet2d.experiments"
+MOD = "nlsph.ch4.experiments"   # each experiment module checks its own block
 
 
 def test_manufactured_solution():

@@ -42,6 +42,17 @@ def schema_errors(block: dict, schema_file, prefix: str) -> list[str]:
     return msgs
 
 
+def _own_module(package: str, name: str):
+    """``package.name`` when it is a module with its own ``check``, else None."""
+    try:
+        m = importlib.import_module(f"{package}.{name}")
+    except ModuleNotFoundError as exc:
+        if exc.name != f"{package}.{name}" and not f"{package}.{name}".startswith(str(exc.name)):
+            raise
+        return None
+    return m if hasattr(m, "check") else None
+
+
 def validate_chapter(config: dict, chapter: str, schema_file, module: str | None = None) -> None:
     """Validate ``config[chapter]`` against its schema and the module's ``check(name, cfg)``.
 
@@ -56,8 +67,7 @@ def validate_chapter(config: dict, chapter: str, schema_file, module: str | None
         mod = importlib.import_module(module)
         for name, cfg in block.items():
             try:
-                # a package of experiment modules, each with its own check
-                m = mod if hasattr(mod, "check") else importlib.import_module(f"{module}.{name}")
+                m = _own_module(module, name) or mod     # the experiment's module checks itself
                 m.check(name, cfg)
             except ValueError as exc:
                 msgs.append(f"config key {chapter}.{name}: {exc} (rule {name})")

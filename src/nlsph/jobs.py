@@ -27,7 +27,8 @@ from .freshness import write_stamp
 
 # What each role imports besides the job's own module (by name, so that the code hash
 # of a job covers exactly these: nlsph.registry adds them to every job of the role).
-WRITERS = {"run": ["nlsph.io"], "level": ["nlsph.io"], "merge": ["nlsph.io"],
+WRITERS = {"run": ["nlsph.io", "nlsph.health"], "level": ["nlsph.io", "nlsph.health"],
+           "merge": ["nlsph.io", "nlsph.health"],
            "table": ["nlsph.io", "nlsph.rates", "nlsph.reporting"], "figure": ["nlsph.io", "nlsph.plotting"],
            "summary": []}
 
@@ -61,6 +62,9 @@ def execute(spec: dict) -> None:
         wall = time.perf_counter() - t0
         if role == "merge":                     # the experiment's time is that of its levels
             wall = sum(float(p.attrs.get("wall_time_s", 0.0)) for p in _datasets(spec["inputs"]))
+        ds = importlib.import_module("nlsph.health").check_finite(ds)
+        if ds.attrs.get("health_status", "ok") != "ok":
+            log.warning("%s: %s", spec["rule"], ds.attrs["health_status"])
         ds.attrs["code_hash"] = spec["code"]
         ds.attrs["job_stamp"] = spec["stamp"]
         name = spec["experiment"] + (f"[{spec['level']}]" if role == "level" else "")
