@@ -8,7 +8,6 @@ spacing (>= (1 - 2a) h) inside the CFL bound of Lemmas 2 and 6.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import xarray as xr

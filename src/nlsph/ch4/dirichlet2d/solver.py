@@ -107,7 +107,7 @@ class Discretization:
 
     # ------------------------------------------------------------------ near-hole rows
     def _near_rows(self, near):
-        d, h, w, N = self.delta, self.h, self.w, self.N
+        d, h, w = self.delta, self.h, self.w
         x = self.x[near]
         r = self.r[near]
         I, Z = offsets(d + h, h)
