@@ -1,0 +1,22 @@
+# SLURM profile (snakemake-executor-plugin-slurm 2.8.0, `pip install -e .[slurm]`):
+#   snakemake --profile profiles/slurm --configfile config/config.yaml
+# Cluster specifics live here only; threads, mem_mb and runtime of each job are
+# declared in the rules and override the defaults below. On another cluster change
+# slurm_partition (and add slurm_account if your site requires one; without it the
+# plugin uses your default account). `make test-slurm` runs this profile, unchanged,
+# on a one-node cluster whose partition is called "main".
+executor: slurm
+jobs: 50                 # jobs queued or running at once
+latency-wait: 60         # seconds to wait for outputs to appear on a shared filesystem
+rerun-incomplete: true
+default-resources:
+  slurm_partition: "main"
+  mem_mb: 4000
+  runtime: 30            # minutes (sbatch -t)
+  cpus_per_task: 1
+# Executor plugin settings (names from the plugin's ExecutorSettings, prefixed slurm-):
+# job states come from the accounting database (sacct); squeue is the fallback for
+# sites without slurmdbd and needs MinJobAge well above the status-check interval.
+slurm-status-command: sacct
+slurm-init-seconds-before-status-checks: 20
+slurm-keep-successful-logs: true
