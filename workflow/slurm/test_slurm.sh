@@ -1,0 +1,218 @@
+#!/usr/bin/env bash
+# `make test-slurm`: run the quick config through the SLURM executor on a one-node
+# SLURM cluster built on this machine, and check its results equal a local run's.
+#
+#  1. installs (once) Debian's slurm-wlm, slurmdbd, munge and mariadb-server, and the
+#     executor plugin into .venv (`pip install -e .[slurm]`);
+#  2. in private network, mount and PID namespaces (`unshare`): brings up loopback,
+#     starts munged, MariaDB, slurmdbd, slurmctld and slurmd on 127.0.0.1 with the
+#     configuration in workflow/slurm/*.conf.in, registers cluster, account and user
+#     with sacctmgr, waits for the node to be idle and for `srun hostname`;
+#  3. runs `snakemake --profile profiles/slurm --configfile config/quick.yaml
+#     --directory build/slurm $TARGETS`, then the same targets locally into
+#     build/slurm-local, and compares every netCDF file (compare_results.py);
+#  4. stops every daemon it started (trap on EXIT; the PID namespace then takes down
+#     anything left), so nothing keeps running and nothing under /etc changes.
+#
+# Needs root (daemons, apt). Environment knobs:
+#   SLURM_TEST_TARGETS  snakemake targets      (default: chapter_ch3 chapter_ch4_1d)
+#   SLURM_TEST_DIR      state, logs, sockets   (default: build/slurm-cluster)
+#   SLURM_TEST_RTOL     comparison tolerance   (default: 0, exact)
+set -euo pipefail
+
+REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+HERE=$REPO/workflow/slurm
+VENV=$REPO/.venv
+RUN=${SLURM_TEST_DIR:-$REPO/build/slurm-cluster}
+TARGETS=${SLURM_TEST_TARGETS:-chapter_ch3 chapter_ch4_1d}
+RTOL=${SLURM_TEST_RTOL:-0}
+CONFIG=config/quick.yaml
+PARTITION=main          # must match default-resources.slurm_partition in profiles/slurm
+CPUS=$(nproc)
+MEM_MB=20000
+PKGS=(slurm-wlm slurmdbd munge mariadb-server)
+
+say() { printf '\n== test-slurm %s: %s\n' "$(date -u +%H:%M:%S)" "$*"; }
+die() { printf '\ntest-slurm FAILED: %s\n' "$*" >&2; exit 1; }
+
+# ---------------------------------------------------------------- 1. install (host)
+if [[ "${1:-}" != --inside ]]; then
+    [[ $(id -u) == 0 ]] || die "needs root (installs packages and starts daemons)"
+    [[ -x $VENV/bin/python ]] || die "no $VENV; run 'make env' first"
+    missing=()
+    for p in "${PKGS[@]}"; do
+        dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+    done
+    if ((${#missing[@]})); then
+        say "installing ${missing[*]} from Debian"
+        # Keep the packages' init scripts from starting system-wide daemons
+        # (mariadb on :3306, munge, slurm*): this script starts its own, privately.
+        own_policy=0
+        if [[ ! -e /usr/sbin/policy-rc.d ]]; then
+            printf '#!/bin/sh\nexit 101\n' >/usr/sbin/policy-rc.d && chmod +x /usr/sbin/policy-rc.d
+            own_policy=1
+        fi
+        apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" \
+            || { ((own_policy)) && rm -f /usr/sbin/policy-rc.d; die "apt-get install ${missing[*]}"; }
+        ((own_policy)) && rm -f /usr/sbin/policy-rc.d
+    fi
+    want=$(sed -n 's/.*"snakemake-executor-plugin-slurm==\([^"]*\)".*/\1/p' "$REPO/pyproject.toml")
+    have=$("$VENV/bin/python" -c 'import importlib.metadata as m; print(m.version("snakemake-executor-plugin-slurm"))' 2>/dev/null || true)
+    if [[ -z $want || $have != "$want" ]]; then
+        say "installing the executor plugin (pip install -e .[slurm])"
+        "$VENV/bin/python" -m pip install --quiet -e "$REPO[slurm]"
+    fi
+    command -v unshare >/dev/null || die "unshare (util-linux) not found"
+    # Everything below runs in its own network namespace (only lo: the daemons are
+    # reachable on 127.0.0.1 only and cannot collide with other services' ports),
+    # mount namespace (our slurm.conf appears at /etc/slurm for this run only) and
+    # PID namespace (when the script ends, the kernel kills whatever it left).
+    exec unshare --net --mount --pid --fork --mount-proc --kill-child \
+        /usr/bin/env bash "${BASH_SOURCE[0]}" --inside
+fi
+
+# ------------------------------------------------------- 2. daemons (in namespaces)
+cd "$REPO"
+export PATH=$VENV/bin:$PATH
+unset SLURM_CONF            # the default /etc/slurm/slurm.conf is ours (bind mount)
+T0=$(date +%s)
+
+STARTED=()                   # "name:pidfile", stopped in reverse order
+stop_all() {
+    local rc=$?
+    set +e
+    trap - EXIT INT TERM
+    say "stopping daemons"
+    command -v scancel >/dev/null && scancel --full --user=root >/dev/null 2>&1
+    for ((i = ${#STARTED[@]} - 1; i >= 0; i--)); do
+        local name=${STARTED[i]%%:*} pidfile=${STARTED[i]#*:} pid
+        pid=$(cat "$pidfile" 2>/dev/null) || continue
+        kill -TERM "$pid" 2>/dev/null || continue
+        for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+        kill -0 "$pid" 2>/dev/null && { echo "   $name ($pid) ignored TERM; killing"; kill -KILL "$pid"; }
+        echo "   stopped $name (pid $pid)"
+    done
+    umount /etc/slurm 2>/dev/null
+    if ((rc)); then
+        echo "   daemon logs: $RUN/log/"
+        printf '\ntest-slurm FAILED (exit %s) after %ss\n' "$rc" $(($(date +%s) - T0)) >&2
+    fi
+    exit "$rc"
+}
+trap stop_all EXIT
+trap 'exit 130' INT TERM
+
+wait_for() {  # wait_for SECONDS DESCRIPTION COMMAND...
+    local secs=$1 what=$2 end=$((SECONDS + $1)); shift 2
+    while ((SECONDS < end)); do
+        timeout 10 "$@" >/dev/null 2>&1 && return 0
+        sleep 0.5
+    done
+    die "timed out after ${secs}s waiting for $what (logs: $RUN/log)"
+}
+
+ip link set lo up
+# Slurm resolves its listening address with getaddrinfo(AF_INET, AI_ADDRCONFIG), which
+# fails when the only IPv4 address is 127.0.0.1. One private address on lo satisfies it;
+# it exists only inside this namespace, so nothing outside can reach the daemons.
+ip addr add 10.254.0.1/32 dev lo
+rm -rf "$RUN" && mkdir -p "$RUN"/{etc,munge,msock,mysql,spool/ctld,spool/d,log,run}
+chmod 700 "$RUN/munge" && chmod 755 "$RUN/msock"
+HOST=$(hostname -s)
+DBD_PORT=6819 MYSQL_PORT=3306
+DB_PASS=$(od -An -N12 -tx1 /dev/urandom | tr -d ' \n')
+fill() {
+    sed -e "s#@RUN@/munge/munge.socket#$RUN/msock/munge.socket#g; s#@RUN@#$RUN#g" \
+        -e "s#@HOST@#$HOST#g; s#@CPUS@#$CPUS#g; s#@MEM_MB@#$MEM_MB#g; s#@PARTITION@#$PARTITION#g" \
+        -e "s#@CTLD_PORT@#6817#g; s#@SLURMD_PORT@#6818#g; s#@DBD_PORT@#$DBD_PORT#g" \
+        -e "s#@MYSQL_PORT@#$MYSQL_PORT#g; s#@DB_PASS@#$DB_PASS#g" "$1"
+}
+fill "$HERE/slurm.conf.in" >"$RUN/etc/slurm.conf"
+fill "$HERE/slurmdbd.conf.in" >"$RUN/etc/slurmdbd.conf"
+chmod 600 "$RUN/etc/slurmdbd.conf"       # slurmdbd refuses a readable password file
+mount --bind "$RUN/etc" /etc/slurm        # private to this mount namespace
+
+say "munged"
+mungekey --create --keyfile="$RUN/munge/munge.key"
+munged --socket="$RUN/msock/munge.socket" --key-file="$RUN/munge/munge.key" \
+    --pid-file="$RUN/run/munged.pid" --log-file="$RUN/log/munged.log" --seed-file="$RUN/munge/munged.seed"
+STARTED+=("munged:$RUN/run/munged.pid")
+munge -S "$RUN/msock/munge.socket" -n | unmunge -S "$RUN/msock/munge.socket" >/dev/null \
+    || die "munge credential round trip failed"
+
+say "MariaDB (private data directory $RUN/mysql, 127.0.0.1:$MYSQL_PORT)"
+mariadb-install-db --no-defaults --user=root --datadir="$RUN/mysql" --skip-test-db \
+    --auth-root-authentication-method=socket >"$RUN/log/mariadb-install.log" 2>&1 \
+    || die "mariadb-install-db (see $RUN/log/mariadb-install.log)"
+mariadbd --no-defaults --user=root --datadir="$RUN/mysql" --bind-address=127.0.0.1 \
+    --port=$MYSQL_PORT --socket="$RUN/run/mysqld.sock" --pid-file="$RUN/run/mysqld.pid" \
+    --log-error="$RUN/log/mariadb.log" --skip-name-resolve \
+    --innodb-buffer-pool-size=128M --innodb-lock-wait-timeout=900 </dev/null >/dev/null 2>&1 &
+STARTED+=("mariadbd:$RUN/run/mysqld.pid")
+SQL=(mariadb --no-defaults --socket="$RUN/run/mysqld.sock" -u root)
+wait_for 60 "MariaDB" "${SQL[@]}" -e 'SELECT 1'
+"${SQL[@]}" -e "CREATE DATABASE slurm_acct_db;
+    CREATE USER 'slurm'@'127.0.0.1' IDENTIFIED BY '$DB_PASS';
+    GRANT ALL ON slurm_acct_db.* TO 'slurm'@'127.0.0.1';"
+
+say "slurmdbd"
+slurmdbd
+STARTED+=("slurmdbd:$RUN/run/slurmdbd.pid")
+wait_for 60 "slurmdbd" sacctmgr -n list cluster
+sacctmgr -i add cluster nlsph >/dev/null
+sacctmgr -i add account nlsph Description="nlsph replication" Organization=nlsph >/dev/null
+sacctmgr -i add user root Account=nlsph >/dev/null
+sacctmgr -i modify user root set DefaultAccount=nlsph >/dev/null
+
+say "slurmctld and slurmd (node $HOST: $CPUS CPUs, ${MEM_MB} MB, partition $PARTITION)"
+slurmctld
+STARTED+=("slurmctld:$RUN/run/slurmctld.pid")
+wait_for 60 "slurmctld" scontrol ping
+slurmd
+STARTED+=("slurmd:$RUN/run/slurmd.pid")
+wait_for 60 "node $HOST idle in sinfo" bash -c "[[ \$(sinfo -h -n $HOST -o %t) == idle ]]"
+sinfo
+[[ $(timeout 60 srun -N1 -n1 hostname) == "$HOST" ]] || die "srun hostname did not answer $HOST"
+echo "srun hostname: $HOST"
+sacctmgr -n list association format=cluster,account,user%8
+T_UP=$(($(date +%s) - T0))
+echo "cluster up after ${T_UP}s"
+
+# ----------------------------------------------------------------- 3. SLURM vs local
+rm -rf build/slurm build/slurm-local
+say "snakemake through SLURM: $TARGETS"
+t=$(date +%s)
+# shellcheck disable=SC2086
+set +e
+snakemake --profile profiles/slurm --configfile "$CONFIG" --directory build/slurm \
+    $TARGETS 2>&1 | tee "$RUN/log/snakemake-slurm.log" | grep -E --line-buffered \
+    'SLURM run ID|submitted with SLURM jobid|steps \(|Error|error|Elapsed'
+rc=${PIPESTATUS[0]}
+set -e
+T_SLURM=$(($(date +%s) - t))
+((rc == 0)) || die "snakemake through SLURM exited $rc (log: $RUN/log/snakemake-slurm.log, job logs: build/slurm/.snakemake/slurm_logs)"
+
+say "accounting database (sacct): jobs of this run"
+RUNID=$(sed -n 's/^SLURM run ID: //p' "$RUN/log/snakemake-slurm.log" | head -1)
+sacct -X --clusters all --name "$RUNID" --starttime now-1days \
+    --format=JobID,Comment%28,Account,Partition,AllocCPUS,ReqMem,State,ExitCode,Elapsed \
+    | tee "$RUN/log/sacct.txt"
+n_done=$(sacct -X -n -P --clusters all --name "$RUNID" --starttime now-1days --format=State | grep -c COMPLETED || true)
+n_all=$(sacct -X -n -P --clusters all --name "$RUNID" --starttime now-1days --format=State | wc -l)
+((n_all > 0 && n_done == n_all)) || die "sacct: $n_done of $n_all jobs COMPLETED"
+
+say "the same targets locally (snakemake -j$CPUS)"
+t=$(date +%s)
+# shellcheck disable=SC2086
+snakemake -j"$CPUS" --configfile "$CONFIG" --directory build/slurm-local $TARGETS \
+    >"$RUN/log/snakemake-local.log" 2>&1 || die "local snakemake failed (log: $RUN/log/snakemake-local.log)"
+T_LOCAL=$(($(date +%s) - t))
+
+say "comparing netCDF results (build/slurm vs build/slurm-local)"
+python "$HERE/compare_results.py" build/slurm build/slurm-local --rtol "$RTOL" \
+    || die "the SLURM run and the local run disagree (table above)"
+
+say "PASSED: $n_all SLURM jobs COMPLETED in sacct; results equal the local run's"
+printf '   targets: %s\n   cluster start-up %ss, SLURM run %ss, local run %ss, total %ss\n' \
+    "$TARGETS" "$T_UP" "$T_SLURM" "$T_LOCAL" $(($(date +%s) - T0))
