@@ -7,7 +7,7 @@ CORES  ?= 2
 # the whole configuration of a run: `make figures CONFIG=my.yaml` (no fallback to config.yaml)
 CONFIG ?= config/config.yaml
 
-.PHONY: help env figures quick test test-slow lint benchmark review report readme clean
+.PHONY: help env figures quick test test-slow lint benchmark review report readme clean test-slurm
 
 help:  ## this list
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 16
@@ -31,6 +31,10 @@ test: $(STAMP)  ## the test suite (fast tier and the quick DAG end to end)
 
 test-slow: $(STAMP)  ## the slow tier of the test suite
 	$(BIN)/python -m pytest -m slow
+
+# Opt-in, not in .ci/run: needs root on Debian 12 and ~10 min; notes/slurm.md
+test-slurm: $(STAMP)  ## a one-node SLURM cluster here runs quick targets via profiles/slurm; must equal a local run
+	bash workflow/slurm/test_slurm.sh
 
 lint: $(STAMP)  ## ruff, snakefmt --check and snakemake --lint
 	$(BIN)/ruff check src tests workflow/scripts
