@@ -18,6 +18,8 @@
 #   SLURM_TEST_TARGETS  snakemake targets      (default: chapter_ch3 chapter_ch4_1d)
 #   SLURM_TEST_DIR      state, logs, sockets   (default: build/slurm-cluster)
 #   SLURM_TEST_RTOL     comparison tolerance   (default: 0, exact)
+#   SLURM_TEST_ARGS     extra snakemake arguments for the SLURM run, e.g.
+#                       "--slurm-status-command squeue" to try the fallback
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -26,6 +28,7 @@ VENV=$REPO/.venv
 RUN=${SLURM_TEST_DIR:-$REPO/build/slurm-cluster}
 TARGETS=${SLURM_TEST_TARGETS:-chapter_ch3 chapter_ch4_1d}
 RTOL=${SLURM_TEST_RTOL:-0}
+EXTRA_ARGS=${SLURM_TEST_ARGS:-}
 CONFIG=config/quick.yaml
 PARTITION=main          # must match default-resources.slurm_partition in profiles/slurm
 CPUS=$(nproc)
@@ -64,6 +67,9 @@ if [[ "${1:-}" != --inside ]]; then
         "$VENV/bin/python" -m pip install --quiet -e "$REPO[slurm]"
     fi
     command -v unshare >/dev/null || die "unshare (util-linux) not found"
+    mkdir -p "$REPO/build"
+    exec 9>"$REPO/build/.test-slurm.lock"    # inherited by the namespaced half
+    flock -n 9 || die "another 'make test-slurm' is running in $REPO"
     # Everything below runs in its own network namespace (only lo: the daemons are
     # reachable on 127.0.0.1 only and cannot collide with other services' ports),
     # mount namespace (our slurm.conf appears at /etc/slurm for this run only) and
@@ -181,13 +187,13 @@ echo "cluster up after ${T_UP}s"
 
 # ----------------------------------------------------------------- 3. SLURM vs local
 rm -rf build/slurm build/slurm-local
-say "snakemake through SLURM: $TARGETS"
+say "snakemake through SLURM: $TARGETS${EXTRA_ARGS:+ ($EXTRA_ARGS)}"
 t=$(date +%s)
 # shellcheck disable=SC2086
 set +e
 snakemake --profile profiles/slurm --configfile "$CONFIG" --directory build/slurm \
-    $TARGETS 2>&1 | tee "$RUN/log/snakemake-slurm.log" | grep -E --line-buffered \
-    'SLURM run ID|submitted with SLURM jobid|steps \(|Error|error|Elapsed'
+    $EXTRA_ARGS $TARGETS 2>&1 | tee "$RUN/log/snakemake-slurm.log" | grep -E --line-buffered \
+    'SLURM run ID|status quer|submitted with SLURM jobid|steps \(|Error in|Exception|WorkflowError|Elapsed'
 rc=${PIPESTATUS[0]}
 set -e
 T_SLURM=$(($(date +%s) - t))
