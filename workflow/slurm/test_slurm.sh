@@ -100,6 +100,7 @@ stop_all() {
         echo "   stopped $name (pid $pid)"
     done
     umount /etc/slurm 2>/dev/null
+    rm -rf "$RUN/mysql"     # ~180 MB of accounting tables; configs and logs stay
     if ((rc)); then
         echo "   daemon logs: $RUN/log/"
         printf '\ntest-slurm FAILED (exit %s) after %ss\n' "$rc" $(($(date +%s) - T0)) >&2
