@@ -198,8 +198,8 @@ ch4_2d:
     methods: [proposed, morris, constant]
     map_delta: 0.05
   work_precision_ch4_2d:
-    deltas: [0.2, 0.1, 0.05]
+    deltas: [0.4, 0.2, 0.1, 0.05]
     h_ratio: 4
     methods: [proposed, morris, constant]
     repeats: 3
-    baseline_max_unknowns: 60000
+    baseline_max_unknowns: 10000   # SuperLU grows like n^2.6: delta = 0.4 only

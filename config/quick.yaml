@@ -197,8 +197,8 @@ ch4_2d:
     methods: [proposed, morris, constant]
     map_delta: 0.05
   work_precision_ch4_2d:
-    deltas: [0.2, 0.1]
+    deltas: [0.4, 0.2]
     h_ratio: 3
     methods: [proposed, morris, constant]
     repeats: 3
-    baseline_max_unknowns: 20000
+    baseline_max_unknowns: 5000
