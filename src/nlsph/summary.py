@@ -283,7 +283,7 @@ def render_block(name: str, results) -> str:
     if name == "time-to-error":
         return _time_to_error_block(results)
     if name == "stability":
-        return _csv_block(results / "tables" / "stability.csv")
+        return _csv_block(results / "tables" / "stability.csv", ["experiment", "case", "verdict"])
     if name == "job-times":
         return _job_times_block(results)
     raise ValueError(f"unknown README block {name!r} (known: results-at-a-glance, "
@@ -305,13 +305,15 @@ def _time_to_error_block(results: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _csv_block(path: Path) -> str:
+def _csv_block(path: Path, columns=None) -> str:
     if not path.exists():
         return f"({path.name} not computed)\n"
     df = pd.read_csv(path)
-    cols = list(df.columns)
+    cols = [c for c in (columns or df.columns) if c in df.columns]
+    df = df[cols]
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    lines += ["| " + " | ".join(_f(v, ".3g") if isinstance(v, float) else str(v) for v in row) + " |"
+    lines += ["| " + " | ".join(_f(v, ".3g") if isinstance(v, float) else str(v).replace("|", "\\|")
+                                for v in row) + " |"
               for row in df.itertuples(index=False)]
     return "\n".join(lines) + "\n"
 
