@@ -16,6 +16,7 @@ from nlsph.config import ConfigError, validate_chapter, validate_config
 from nlsph.registry import chapters
 
 SCHEMA = REPO / "workflow" / "schemas" / "ch2.schema.yaml"
+GLOBAL = {"summary", "manifest", "all"}     # read every table / every result
 
 
 @pytest.mark.parametrize("key,value,message", [
@@ -85,7 +86,7 @@ def test_configfile_is_the_whole_configuration(tmp_path):
     """A file with one chapter runs that chapter only: nothing falls back to config.yaml."""
     cfg = {"ch3": {"stokes_steady": load_config()["ch3"]["stokes_steady"]}}
     out = snakemake("-n", "--configfile", write(tmp_path, cfg), "--directory", tmp_path)
-    assert set(planned_jobs(out.stdout)) == {"stokes_steady", "table_stokes_steady", "benchmark_ch3", "all"}
+    assert set(planned_jobs(out.stdout)) == {"stokes_steady", "table_stokes_steady", "benchmark_ch3", *GLOBAL}
 
 
 # ----------------------------------------------------------------------------- end to end
@@ -179,11 +180,11 @@ def test_up_to_date_after_a_run(quick_run):
     ("ch4/dirichlet1d/figures.py", {"fig4_error", "fig4_profile", "fig4_stability", "fig4_truncation"}),
     # one chapter-3 experiment: it, its table, its figure, the chapter summary; not navier_dynamic
     ("ch3/experiments/navier_steady.py", {"navier_steady", "table_navier_steady", "fig3_navier",
-                                          "benchmark_ch3"}),
+                                          "benchmark_ch3", "summary", "manifest"}),
     # a table module shared by the chapter-3 tables
     ("ch3/tables.py", {f"table_{n}" for n in ("symbol_bounds", "stokes_steady", "stokes_unsteady", "helmholtz",
                                               "navier_steady", "navier_dynamic", "lemma15_kernel",
-                                              "spectral_modes")}),
+                                              "spectral_modes")} | {"summary"}),
 ])
 def test_edit_reruns_exactly_the_jobs_that_import_it(quick_run, module, expected):
     with edited(quick_run / "src/nlsph" / module):
@@ -203,7 +204,7 @@ def test_one_config_block_reruns_that_experiment(quick_run, tmp_path):
     cfg = load_config()
     cfg["ch2"]["model2_fixed"]["N"] = [80, 160, 321]
     assert set(dry(quick_run, write(tmp_path, cfg))) == {
-        "model2_fixed", "table_model2_fixed", "fig2_3", "benchmark_ch2", "all"}
+        "model2_fixed", "table_model2_fixed", "fig2_3", "benchmark_ch2", *GLOBAL}
 
 
 def test_adding_a_level_runs_that_level_and_the_merge(quick_run, tmp_path):
@@ -213,7 +214,7 @@ def test_adding_a_level_runs_that_level_and_the_merge(quick_run, tmp_path):
     planned = dry(quick_run, write(tmp_path, cfg))
     assert planned.pop("dirichlet_2d_level") == len(d2["methods"])    # one per method, new delta only
     assert set(planned) == {"dirichlet_2d", "table_dirichlet_2d", "fig4_2d_error", "fig4_2d_maps",
-                            "benchmark_ch4_2d", "all"}
+                            "benchmark_ch4_2d", *GLOBAL}
 
 
 def test_corrupt_result_reruns_its_producer(quick_run):
@@ -222,7 +223,7 @@ def test_corrupt_result_reruns_its_producer(quick_run):
     try:
         path.write_bytes(good[:100])                                  # a killed or foreign write
         assert set(dry(quick_run)) == {"stokes_unsteady", "table_stokes_unsteady", "fig3_stokes",
-                                       "benchmark_ch3", "all"}
+                                       "benchmark_ch3", *GLOBAL}
     finally:
         path.write_bytes(good)
     assert dry(quick_run) == {}
