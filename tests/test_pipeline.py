@@ -110,6 +110,7 @@ def quick_run(tmp_path_factory):
     return root
 
 
+@pytest.mark.slow
 def test_end_to_end_quick(quick_run):
     root = quick_run
     commit = _git(root, "rev-parse", "HEAD").strip()
@@ -135,6 +136,7 @@ def _umask():
     return m
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("module,name,variable", [
     ("nlsph.ch2.experiments.model2_fixed", "model2_fixed", "error"),
     ("nlsph.ch3.experiments.stokes_steady", "stokes_steady", "error"),
@@ -170,10 +172,12 @@ def edited(path, text="\n# edited\n"):
     return _Edit()
 
 
+@pytest.mark.slow
 def test_up_to_date_after_a_run(quick_run):
     assert dry(quick_run) == {}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("module,expected", [
     # a figure-only module: its figures, no experiment
     ("ch2/figures.py", {"fig2_1", "fig2_2", "fig2_3", "fig2_4", "fig2_5"}),
@@ -192,6 +196,7 @@ def test_edit_reruns_exactly_the_jobs_that_import_it(quick_run, module, expected
     assert dry(quick_run) == {}
 
 
+@pytest.mark.slow
 def test_shared_numerics_module_reruns_its_experiments(quick_run):
     with edited(quick_run / "src/nlsph/ch2/schemes.py"):
         planned = set(dry(quick_run))
@@ -200,6 +205,7 @@ def test_shared_numerics_module_reruns_its_experiments(quick_run):
     assert not planned & {"stokes_steady", "dirichlet_1d", "dirichlet_2d_level"}
 
 
+@pytest.mark.slow
 def test_one_config_block_reruns_that_experiment(quick_run, tmp_path):
     cfg = load_config()
     cfg["ch2"]["model2_fixed"]["N"] = [80, 160, 321]
@@ -207,6 +213,7 @@ def test_one_config_block_reruns_that_experiment(quick_run, tmp_path):
         "model2_fixed", "table_model2_fixed", "fig2_3", "benchmark_ch2", *GLOBAL}
 
 
+@pytest.mark.slow
 def test_adding_a_level_runs_that_level_and_the_merge(quick_run, tmp_path):
     cfg = load_config()
     d2 = cfg["ch4_2d"]["dirichlet_2d"]
@@ -217,6 +224,7 @@ def test_adding_a_level_runs_that_level_and_the_merge(quick_run, tmp_path):
                             "benchmark_ch4_2d", *GLOBAL}
 
 
+@pytest.mark.slow
 def test_corrupt_result_reruns_its_producer(quick_run):
     path = quick_run / "results/ch3/stokes_unsteady.nc"
     good = path.read_bytes()
@@ -229,6 +237,7 @@ def test_corrupt_result_reruns_its_producer(quick_run):
     assert dry(quick_run) == {}
 
 
+@pytest.mark.slow
 def test_stale_tmp_files_are_removed(quick_run):
     from nlsph.io import _host
 
@@ -239,6 +248,7 @@ def test_stale_tmp_files_are_removed(quick_run):
 
 
 # ----------------------------------------------------------------------------- fresh clone
+@pytest.mark.slow
 def test_fresh_clone_is_up_to_date(tmp_path):
     """A clone of the committed repository plans nothing and a run leaves git status clean."""
     if not (REPO / ".git").exists():
@@ -250,6 +260,7 @@ def test_fresh_clone_is_up_to_date(tmp_path):
     assert _git(clone, "status", "--porcelain") == ""
 
 
+@pytest.mark.slow
 def test_report_contains_every_figure_and_table(quick_run):
     """`snakemake --report` of the quick run: every figure and table page is in it, and
     producing it ran no job."""
@@ -294,6 +305,7 @@ def test_config_readme_is_current():
     assert out.returncode == 0, out.stderr
 
 
+@pytest.mark.slow
 def test_rerun_figure_is_byte_identical(quick_run):
     """No creation dates or other run-dependent bytes in the figures."""
     files = [quick_run / "figures/fig3_rho.pdf", quick_run / "figures/fig3_rho.png"]
