@@ -205,11 +205,12 @@ def plan(config: dict) -> list[Job]:
                 if all(i in located for i in ins):
                     code, src = _hash_for("figure", [_split(f.function)[0]])
                     outs = {"pdf": f"figures/{f.name}.pdf", "png": f"figures/{f.name}.png"}
+                    rule = f"figure_{f.name}" if f.name in located else f.name   # not the experiment's rule
                     owners = [x for x in ch.experiments if x.name in ins]
                     jobs.append(Job(category=ch.title, subcategory=e.name, caption=f.caption,
                                     caption_tables=[f"results/tables/{t.name}.csv" for x in owners
                                                     for t in x.tables],
-                        rule=f.name, role="figure", block=block, outputs=outs,
+                        rule=rule, role="figure", block=block, outputs=outs,
                         inputs=[located[i][1] for i in ins], sources=src,
                         log=f"results/logs/{f.name}.log",
                         benchmark=f"results/benchmarks/{f.name}.tsv",
@@ -226,6 +227,10 @@ def plan(config: dict) -> list[Job]:
                     benchmark=f"results/benchmarks/{s.name}.tsv",
                     spec={"role": "summary", "function": s.function, "code": code}))
     jobs += _table_jobs(global_tables(), located, "global", "Summaries across chapters", "")
+    seen = {}
+    for j in jobs:
+        if j.level is None and seen.setdefault(j.rule, j) is not j:
+            raise ValueError(f"registry: two jobs named {j.rule!r} ({seen[j.rule].role} and {j.role})")
     tables = [j.outputs["csv"] for j in jobs if j.role == "table"]
     results = [o for j in jobs if j.role in ("run", "level", "merge") for o in j.outputs.values()]
     for name, function, outs, ins, caption in (

@@ -67,11 +67,19 @@ CAPTION = REPO / "workflow" / "report" / "caption.rst"
 def outputs(job):
     """The job's outputs; figures (PNG) and tables (HTML) flagged for the report."""
     outs = dict(job.outputs)
-    key = {"figure": "png", "table": "html", "summary": "html" if "html" in outs else None}.get(job.role)
+    key = {
+        "figure": "png",
+        "table": "html",
+        "summary": "html" if "html" in outs else None,
+    }.get(job.role)
     if key:
-        outs[key] = report(outs[key], caption=str(CAPTION), category=job.category,
-                           subcategory=job.subcategory,
-                           labels={"kind": job.role, "name": job.rule.removeprefix("table_")})
+        outs[key] = report(
+            outs[key],
+            caption=str(CAPTION),
+            category=job.category,
+            subcategory=job.subcategory,
+            labels={"kind": job.role, "name": job.rule.removeprefix("table_")},
+        )
     return outs
 
 
