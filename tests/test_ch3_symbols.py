@@ -102,32 +102,91 @@ def test_lemma8_affine_exactness(name):
     assert 9.5 < e1 / e2 < 10.5
 
 
+@pytest.mark.parametrize("name", KERNELS)
+def test_full_disk_gradient_exact_on_affine_functions(name):
+    """(3.1) with omega = w/2 (w normalised by (3.3)) is exact on affine functions.
+
+    Physical space: G u(0) = 2 int_B (w/2) s (a.s)/|s| ds = (int_0^1 w r^2 dr) pi a = a,
+    since 2 pi int w r^2 dr = 2.  Symbol: lam(xi) = i b(delta|xi|)/delta xi/|xi| with
+    b(k) = 2 pi int w r J_1(kr) dr and k/2 - k^3/16 <= J_1(k) <= k/2, so
+    0 <= 1 - b(k)/k <= k^2/8: |lam(eps xi)/eps - i xi| <= eps^2 |xi|^3/8 (Taylor coefficient i I)."""
+    k = get(name)
+    r, wr = k.radial_rule(20)
+    wr = wr * k.scale(2)
+    t, wt = np.polynomial.legendre.leggauss(40)
+    theta = np.pi * (t + 1)
+    e = np.stack([np.cos(theta), np.sin(theta)])
+    a = np.array([0.7, -1.3])
+    # s = r e: s (u(s) - u(0))/|s| = r e (a.e), ds = r dr dtheta, radial rule carries one r
+    g = np.sum(wr * r) * np.einsum("t,it,t->i", np.pi * wt, e, a @ e)
+    assert np.abs(g - a).max() < 1e-14
+    xi = np.array([[1.0, 0.0], [0.6, -0.8], [-2.0, 1.0]])
+    for eps in (1e-2, 1e-3):
+        err = np.abs(symbols.full_disk_symbol(eps * xi, name, 1.0) / eps - 1j * xi).max(axis=1)
+        assert np.all(err <= eps**2 * np.linalg.norm(xi, axis=1) ** 3 / 8 + 1e-13)
+
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_full_disk_symbol_against_direct_quadrature(name):
+    """full_disk_symbol = 2 int_B (w_delta/2) s/|s| (exp(i xi.s) - 1) ds, polar Gauss quadrature."""
+    k = get(name)
+    r, wr = k.radial_rule(140)
+    wr = wr * k.scale(2)
+    t, wt = np.polynomial.legendre.leggauss(200)
+    theta = np.pi * (t + 1)
+    e = np.stack([np.cos(theta), np.sin(theta)])
+    xi = np.array([[1.0, 2.0], [7.0, -3.0], [0.0, 15.0], [-22.0, 5.0]])
+    for delta in (0.05, 0.3, 1.1):
+        phase = delta * r[:, None, None] * np.einsum("mi,it->mt", xi, e)[None]   # (r, m, t)
+        ref = np.einsum("r,t,it,rmt->mi", wr, np.pi * wt, e, np.exp(1j * phase) - 1) / delta
+        got = symbols.full_disk_symbol(xi, name, delta)
+        assert np.abs(got - ref).max() < 1e-12 * np.abs(ref).max()
+
+
+def _D_physical(u, x, th, kernel, delta, q=48):
+    """D^n u(x) = 2 int_{H_n} w_delta(|s|) s/|s| . (u(x) - u(x - s)) ds (section 3.1.2),
+    by polar Gauss quadrature with u evaluated at x - s (no symbol involved)."""
+    k = get(kernel)
+    r, wr = k.radial_rule(q)
+    wr = wr * k.scale(2)
+    t, wt = np.polynomial.legendre.leggauss(q)
+    theta = th + 0.5 * np.pi * t
+    e = np.stack([np.cos(theta), np.sin(theta)], -1)                      # (q_theta, 2)
+    s = delta * r[:, None, None] * e[None]                                 # (q_r, q_theta, 2)
+    out = np.zeros(len(x))
+    for j, xj in enumerate(x):
+        diff = u(xj)[None, None] - u(xj - s)                               # u(x) - u(x - s)
+        out[j] = 2 * np.einsum("r,t,ti,rti->", wr, 0.5 * np.pi * wt, e, diff) / delta
+    return out
+
+
 def test_adjoint_relation_35():
-    """int u.G v = -int (D u) v with D from its own formula, on random trig polynomials."""
-    N = 16
+    """int u.G v = -int (D u) v (3.5), with G from the code's symbol and D computed in
+    physical space from its definition; the code's divergence symbol matches that D."""
+    N, delta = 8, 0.4
+    g = -np.pi + 2 * np.pi * np.arange(N) / N
+    X = np.stack(np.meshgrid(g, g, indexing="ij"), -1).reshape(-1, 2)
     xi = fields.modes(N).reshape(-1, 2)
-    sel = np.flatnonzero((np.abs(xi).max(axis=1) <= 3) & (np.abs(xi).sum(axis=1) > 0))
+    rng = np.random.default_rng(7)
+    ks = xi[(np.abs(xi).max(axis=1) <= 2) & (np.abs(xi).sum(axis=1) > 0)]
+    cv, cu = rng.standard_normal(len(ks)), rng.standard_normal((2, len(ks)))
+    ph = rng.uniform(0, 2 * np.pi, (3, len(ks)))
+    # real trigonometric polynomials of degree <= 2: products are resolved by the N = 8 grid
+    v = lambda y: np.cos(y @ ks.T + ph[0]) @ cv                                        # noqa: E731
+    u = lambda y: np.stack([np.cos(y @ ks.T + ph[1 + i]) @ cu[i] for i in range(2)], -1)  # noqa: E731
+    to_hat = lambda f: np.fft.fft2(f.reshape(N, N)).ravel() / N**2                      # noqa: E731
+    to_x = lambda c: np.real(np.fft.ifft2(c.reshape(N, N)).ravel() * N**2)              # noqa: E731
+    uX, vX = u(X), v(X)
     for name in ("constant", "frac1.5"):
         for th in (0.0, 2.0):
-            v_hat = np.zeros(N * N, complex)
-            u_hat = np.zeros((N * N, 2), complex)
-            v_hat[sel] = RNG.standard_normal(sel.size) + 1j * RNG.standard_normal(sel.size)
-            u_hat[sel] = RNG.standard_normal((sel.size, 2)) + 1j * RNG.standard_normal((sel.size, 2))
-            lam = symbols.half_disk_symbol_quadrature(xi[sel], th, name, 0.4)
-            dsym = symbols.half_disk_symbol_quadrature(xi[sel], th, name, 0.4, divergence=True)
-            Gv = np.zeros((N * N, 2), complex)
-            Gv[sel] = lam * v_hat[sel][:, None]
-            Du = np.zeros(N * N, complex)
-            Du[sel] = np.sum(dsym * u_hat[sel], axis=1)
-            to_x = lambda c: np.fft.ifft2(c.reshape(N, N)) * N * N          # complex fields are fine
-            lhs = sum(np.sum(np.conj(to_x(u_hat[:, i])) * to_x(Gv[:, i])) for i in range(2))
-            rhs = -np.sum(np.conj(to_x(Du)) * to_x(v_hat))
-            # D has a real kernel, so (3.5) holds for complex fields with the pairing <a, b> = int conj(a) b
-            assert abs(lhs - rhs) < 1e-12 * abs(lhs)
-            # the printed symbol identity D = -conj(lam)^T = lam^{-n}^T
-            assert np.abs(dsym + lam.conj()).max() < 1e-13 * np.abs(lam).max()
-            lm = symbols.half_disk_symbol_quadrature(xi[sel], th + np.pi, name, 0.4)
-            assert np.abs(dsym - lm).max() < 1e-13 * np.abs(lam).max()
+            lam = symbols.half_disk_symbol(xi, th, name, delta)
+            Gv = np.stack([to_x(lam[:, i] * to_hat(vX)) for i in range(2)], -1)
+            Du = _D_physical(u, X, th, name, delta)
+            lhs, rhs = np.sum(uX * Gv), -np.sum(Du * vX)
+            assert abs(lhs - rhs) < 1e-10 * np.abs(uX * Gv).sum()
+            # the solvers' divergence (-lam^H u_hat) is this D, pointwise
+            Dsym = to_x(solvers.divergence(lam, np.stack([to_hat(uX[:, i]) for i in range(2)], -1)))
+            assert np.abs(Dsym - Du).max() < 1e-10 * np.abs(Du).max()
 
 
 def test_stokes_closed_form_and_leray():
@@ -156,10 +215,12 @@ def test_helmholtz_reconstruction_to_rounding():
         nu = np.sqrt(fields.l2sq(u))
         assert np.sqrt(fields.l2sq(g + r - u)) < 1e-14 * nu
         assert np.sqrt(fields.l2sq(solvers.divergence(lam, r))) < 1e-14 * nu
-        # printed p of Theorem 8: -lam^{-n}^T u / |lam|^2
-        a2 = np.sum(np.abs(lam) ** 2, -1)
-        p_print = np.divide(-np.sum(-lam.conj() * u, -1), a2, out=np.zeros(a2.shape, complex), where=a2 > 0)
-        assert np.abs(p - p_print).max() < 1e-14 * np.abs(p).max()
+        # Theorem 8: u = G^n p + J G^{-n} q, with G^{-n} the half-disk gradient of the opposite
+        # normal evaluated by the symbol code (not via the identity lam^{-n} = -conj(lam^n))
+        lam_m = symbols.half_disk_symbol(xi, 1.1 + np.pi, name, 0.3)
+        assert np.abs(g - lam * p[..., None]).max() < 1e-14 * np.abs(u).max()
+        rot = np.einsum("ij,...j->...i", solvers.J, lam_m) * q[..., None]
+        assert np.sqrt(fields.l2sq(r - rot)) < 1e-13 * nu
 
 
 def test_wave_solution_solves_ode():

@@ -5,6 +5,7 @@ from scipy.integrate import quad
 
 from nlsph.ch4.dirichlet2d import geometry as geo
 from nlsph.ch4.dirichlet2d.experiments import PAPER_TABLE, run_table
+from nlsph.ch4.dirichlet2d.solver import Discretization
 from nlsph.ch4.dirichlet2d.weights import REGION_BALL_OMEGA, REGION_STRIP, base_weights, fit_weights, offsets
 
 DELTAS = [0.1, 0.05, 0.025, 0.0125]
@@ -114,21 +115,62 @@ def test_grid_weights_near_circle_integrate_quadratics_and_smooth_functions():
         assert abs(got - ref) < 1e-6 * abs(ref)  # plain cell areas give ~1e-2
 
 
-def test_extrapolation_exact_for_data_linear_along_n():
-    """G u = c for u = c * (distance along n to the circle): exact in the continuum, close on the grid."""
-    delta, h, c = 0.1, 0.1 / 8, 2.5
-    x = np.array([[1.02 * np.cos(0.4), 1.02 * np.sin(0.4)], [1.07, 0.0]])
+def _chords(x, delta):
+    """Chord integrals over I_delta(x) (notes item 24) and B_delta(x) ∩ Ω in the frame
+    (t along n, s across), by 1D quadrature in s; independent of geometry.py.
+
+    Chords of I run from the circle t0(s) = sqrt(1 - s^2) - |x| to the far arc
+    t2(s) = sqrt(delta^2 - s^2); chords of B ∩ Ω from max(t0, -t2) to t2."""
+    r = float(np.hypot(*x))
+    t0 = lambda s: np.sqrt(1 - s * s) - r                    # noqa: E731
+    t2 = lambda s: np.sqrt(delta**2 - s * s)                 # noqa: E731
+    opt = dict(epsabs=0, epsrel=1e-13, limit=200)
+    q = lambda f: quad(f, -delta, delta, **opt)[0]          # noqa: E731
+    area_I = q(lambda s: t2(s) - t0(s))                       # |I|
+    t_I = q(lambda s: (t2(s) ** 2 - t0(s) ** 2) / 2)          # int_I t dy
+    dist_I = q(lambda s: (t2(s) - t0(s)) ** 2 / 2)            # int_I |q_n(y) - y| dy
+    t_B = q(lambda s: (t2(s) ** 2 - max(t0(s), -t2(s)) ** 2) / 2)   # int_{B ∩ Ω} (y - x).n dy
+    return r, area_I, t_I, dist_I, t_B
+
+
+def test_strip_rule_against_chord_integrals():
+    """geometry.strip_rule integrates 1, t and the distance |q_n(y) - y| over I_delta(x)."""
+    delta = 0.1
+    x = np.array([[1.02 * np.cos(0.4), 1.02 * np.sin(0.4)], [1.07, 0.0], [1.0004, 0.0]])
     z1, z2, w, dist = geo.strip_rule(x, delta)
-    G = (w * c * dist).sum(1) / (w * dist).sum(1)
-    assert np.allclose(G, c, rtol=1e-14)
-    Z, V, res = _near_weights(REGION_STRIP, x, delta, h)
     for i in range(len(x)):
-        y = x[i] + Z
+        _, area_I, t_I, dist_I, _ = _chords(x[i], delta)
         n = x[i] / np.linalg.norm(x[i])
-        t, s = Z @ n, Z @ np.array([-n[1], n[0]])
-        u = np.where(np.hypot(*y.T) > 1, c * (t - (np.sqrt(np.clip(1 - s * s, 0, None)) - np.linalg.norm(x[i]))), 0)
-        Gh = np.sum(V[i] * u) / (w[i] * dist[i]).sum()
-        assert abs(Gh - c) < 1e-3 * c
+        assert abs(w[i].sum() - area_I) < 1e-12 * area_I
+        assert abs((w[i] * (z1[i] * n[0] + z2[i] * n[1])).sum() - t_I) < 1e-12 * delta * area_I
+        assert abs((w[i] * dist[i]).sum() - dist_I) < 1e-12 * dist_I
+
+
+def test_proposed_rows_exact_for_data_linear_along_n():
+    """The 2D analogue of the 1D extrapolation test, on the solver's own rows.
+
+    For u(y) = c (y.n - 1) (linear along n = x/|x|, zero where the line through x meets
+    the circle), row x of (4.10) is, with W exact on linear functions over B ∩ Ω and V
+    over I (moment fitting):  a u(x) - int_{B∩Ω} w u + bhat int_I u
+      = c [ -m1 + bhat (int_I t + (|x| - 1) |I|) ],   m1 = w int_{B∩Ω} (y - x).n,
+    bhat = m1 / int_I |q_n(y) - y| (4.10).  On a flat wall the bracket vanishes; the
+    circle leaves bhat c int_I (1 - sqrt(1 - s^2)) = O(delta^2) relative.  Dropping or
+    scaling bhat changes the row by O(1) relative to c m1."""
+    delta, c = 0.2, 2.5
+    D = Discretization("proposed", delta, 60)                  # h = delta/3, as the quick config
+    w = geo.kernel_value(delta)
+    rows = np.flatnonzero(D.r[D.near] < 1 + delta)
+    assert rows.size > 50
+    for k in rows:
+        i = D.near[k]
+        r, area_I, t_I, dist_I, t_B = _chords(D.x[i], delta)
+        n = D.x[i] / r
+        m1 = w * t_B
+        expect = c * (-m1 + m1 / dist_I * (t_I + (r - 1) * area_I))
+        got = D.S[k] @ (c * (D.x @ n - 1.0))
+        assert abs(got[0] - expect) < 1e-9 * c * m1, (r, got, expect)
+        # the flat-wall identity holds up to the curvature term
+        assert abs(expect) < 0.1 * c * m1
 
 
 def test_morris_truncation_at_xstar_is_bounded():
