@@ -7,7 +7,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from nlsph.ch2 import runs as experiments
-from nlsph.ch2 import tables
+from nlsph.ch2.labels import PATHS
 from nlsph.ch2.schemes import positions, simulate
 
 from conftest import load_config
@@ -28,15 +28,21 @@ def test_trajectories_match_ode_solution():
     assert np.min(np.diff(np.concatenate([x, [x[0] + TWO_PI]]))) >= TWO_PI / 37 * math.exp(-1)
 
 
-@pytest.mark.parametrize("model,code,R", [(1, 0, 0.3), (1, 1, 0.3), (1, 0, 0.01), (2, 2, 0.3)])
+@pytest.mark.parametrize("model,code,R", [(1, 0, 0.3), (1, 1, 0.3), (1, 0, 0.002), (2, 2, 0.3),
+                                          (2, 2, 0.002)])
 def test_maximum_principle_constant_velocity(model, code, R):
     """Constant c on stationary non-uniform particles, no source, rough data:
-    min u0 <= U^n <= max u0 (Lemma 2 for Model I; mu = |c| for Model II) under the CFL bound."""
+    min u0 <= U^n <= max u0 (Lemma 2 for Model I; mu = |c| for Model II) under the CFL bound.
+
+    R = 0.002 lies below the smallest spacing (>= 0.2 h = 0.0098): Model I is plain upwinding
+    (Remark 1) and Model II's viscosity mu max{delta_bar, reach} is set by the neighbour
+    distance, not by delta_bar (with mu delta_bar alone the update is central, not monotone)."""
     rng = np.random.default_rng(5)
     n = 128
     h = TWO_PI / n
     x0 = np.sort((np.arange(n) + 0.4 * rng.uniform(-1, 1, n)) * h)
     hmin = np.min(np.diff(np.concatenate([x0, [x0[0] + TWO_PI]])))
+    assert hmin >= 0.2 * h
     c = 0.7
     dt = 0.9 * (hmin / c if model == 1 else hmin / (2 * c))
     coef = np.zeros((2, 3, 3), complex)
@@ -46,7 +52,7 @@ def test_maximum_principle_constant_velocity(model, code, R):
         x, u, _ = simulate(x0, u0, steps, dt, model, 1, R, code, c, coef, fields)
         assert np.allclose(x, x0, rtol=0, atol=1e-14)
         assert u.max() <= u0.max() + 1e-13 and u.min() >= u0.min() - 1e-13
-    if R < hmin:
+    if model == 1 and R < hmin:
         # plain upwinding (Remark 1), where the CFL bound is sharp: beyond it the principle fails
         _, u, _ = simulate(x0, u0, 60, 2.5 * dt, model, 1, R, code, c, coef, fields)
         assert not (u.max() <= u0.max() + 1e-13 and u.min() >= u0.min() - 1e-13)
@@ -62,16 +68,50 @@ def test_run_ends_exactly_at_T():
 QUICK = load_config("quick.yaml")["ch2"]
 
 
+# Theorems 2, 3, 5, 6: first order in h (fixed horizon) and in max(h, delta) along the AC
+# paths.  The window is stated here, not imported from nlsph.ch2.tables.  Pin: the quick
+# model1_fixed starts at N = 320 because below it Model I at delta = 0.2 is pre-asymptotic
+# (measured orders 0.63-0.74 between N = 160 and 320); the theorems give no rate for when
+# the asymptotic range begins, so the level choice is a measurement, recorded in quick.yaml.
+FIRST_ORDER = (0.8, 1.2)
+
+
+def _lsq(x, e):
+    return float(np.polyfit(np.log(x), np.log(e), 1)[0])
+
+
 @pytest.mark.parametrize("name", list(QUICK))
 def test_first_order_on_quick_config(name):
-    """Least-squares order against h (fixed) or max(h, delta) (AC) within ORDER_WINDOW."""
+    """Least-squares order against h (fixed) or max(h, delta) (AC) within FIRST_ORDER."""
     cfg = QUICK[name]
     ds = experiments.run(cfg)
-    table = tables.rate_table(ds)
-    lo, hi = tables.ORDER_WINDOW
-    fits = table.groupby([c for c in ("path", "scheme") if c in table])["lsq_order"].first()
-    assert ((fits >= lo) & (fits <= hi)).all(), fits
+    h = 2 * np.pi / ds.N.values
+    assert np.allclose(ds.h.values, h)
+    err = ds.error
+    models = list(err.model.values) if "model" in err.dims else [None]
+    paths = list(err.path.values) if "path" in err.dims else [None]
+    for m in models:
+        for p in paths:
+            x = h if p is None else np.maximum(h, [PATHS[str(p)](hh) for hh in h])
+            for s in ds.scheme.values:
+                sel = {k: v for k, v in (("model", m), ("path", p), ("scheme", s)) if v is not None}
+                order = _lsq(x, err.sel(sel).values)
+                assert FIRST_ORDER[0] <= order <= FIRST_ORDER[1], (sel, order)
     assert np.all(ds.error.values < 0.2)
+
+
+@pytest.mark.parametrize("scheme", [1, 2])
+def test_model2_first_order_with_delta_below_spacing(scheme):
+    """Model II on the AC path delta_bar = h^2 (below every spacing, >= h/e): first order in h
+    (Theorems 5, 6) on N = 640..2560.  The viscosity mu max{delta_bar, reach} ~ mu h keeps the
+    scheme monotone; with mu delta_bar alone it is central with forward Euler, whose growth
+    exp(c^2 c_dt T / (2 h)) makes rounding visible by N = 2560 (measured error 0.6)."""
+    Ns = [640, 1280, 2560]
+    h = np.array([2 * np.pi / N for N in Ns])
+    err = [experiments.simulate_run("II", "bspline", scheme, N, hh * hh, 0.125, 1.0, True)["error"]
+           for N, hh in zip(Ns, h)]
+    assert FIRST_ORDER[0] <= _lsq(h, err) <= FIRST_ORDER[1], err
+    assert np.all(np.asarray(err) < 2 * h)          # and bounded by C h: C = 1.36 measured (pin)
 
 
 def test_cfl_check_names_the_bound():

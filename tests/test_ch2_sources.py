@@ -88,3 +88,26 @@ def test_local_source():
         c, dc = np.cos(2 * x) / 3, -2 * np.sin(2 * x) / 3
         ref = ut(x, t) + dc * u(x, t) + c * ux(x, t)
         assert sources.evaluate(poly, x, t) == pytest.approx(ref, abs=1e-14)
+
+
+def test_mu_is_the_sup_norm_of_the_relative_velocity():
+    """mu = ||c - b||_inf (notes item 8), measured on the fields themselves: dense grid plus a
+    bounded scalar maximisation of |c_hat|, and the CFL limits of Lemmas 2 and 6 follow from it."""
+    import math
+
+    from scipy.optimize import minimize_scalar
+
+    from nlsph.ch2.runs import cfl_limit
+
+    x = np.linspace(0, 2 * np.pi, 100001)
+    grid = np.abs(chat(x)).max()
+    x0 = x[np.abs(chat(x)).argmax()]
+    best = minimize_scalar(lambda y: -abs(chat(y)), bounds=(x0 - 1e-3, x0 + 1e-3), method="bounded",
+                           options={"xatol": 1e-12})
+    mu = -best.fun
+    assert grid <= mu <= grid + 1e-8
+    assert sources.MU == pytest.approx(mu, rel=1e-12)
+    # the packed c_hat polynomial the sources use is the same field
+    assert np.abs(sources.evaluate(sources.C_HAT, x[::97], 0.0) - chat(x[::97])).max() < 1e-14
+    assert cfl_limit("I") == pytest.approx(math.exp(-1) / mu, rel=1e-12)
+    assert cfl_limit("II") == pytest.approx(math.exp(-1) / (2 * mu), rel=1e-12)

@@ -7,6 +7,7 @@ sum (x_{j+k} - x_j) W / N_j = 1 and |N_j - 1| <= C h_bar / delta_bar.
 
 import numpy as np
 import pytest
+from scipy.integrate import quad
 
 from nlsph.ch2.kernels import KERNELS
 from nlsph.ch2.schemes import model1_weights, model2_weights
@@ -51,6 +52,13 @@ def test_model1_plain_upwinding_when_delta_below_spacing(kernel):
         assert W[0] == pytest.approx(1.0 / (xe[n + j] - xe[n + j - 1]), rel=1e-14)
 
 
+def _bspline_w(z, d):
+    """w^d(z) = -(1/d^2) rho'(z/d) of the cubic B-spline (notes item 4), z > 0."""
+    t = z / d
+    drho = (2 / 3) * (-3 * t + 2.25 * t * t) if t <= 1 else (-0.5 * (2 - t) ** 2 if t <= 2 else 0.0)
+    return -drho / d**2
+
+
 @pytest.mark.parametrize("kernel", MODEL_II, ids=lambda k: k.name)
 @pytest.mark.parametrize("R", [0.003, 0.05, 0.3, 1.0])
 def test_model2_renormalisation(kernel, R):
@@ -69,7 +77,15 @@ def test_model2_renormalisation(kernel, R):
         d, w = np.concatenate(d_all), np.concatenate(w_all)
         Nj = np.dot(d, w)
         assert abs(w.sum() / Nj) < 1e-12                 # (2.16), first identity
-        assert abs(np.dot(d, w) / Nj - 1.0) < 1e-14      # (2.16), second identity
+        # each weight is the cell integral of w^delta over (d_{k-1}, d_k) (the last one up to
+        # delta_bar), from the B-spline of notes item 4 by quadrature; then (2.16)'s second
+        # identity sum d W / N_j = 1 holds by the definition of N_j
+        if j % 23 == 0:
+            for s, dd, ww in ((1, d_all[0], w_all[0]), (-1, -d_all[1], w_all[1])):
+                edges = np.concatenate([[0.0], dd[:-1], [R]])
+                ref = [quad(_bspline_w, a, b, args=(R / 2,), epsabs=1e-14, epsrel=1e-13,
+                            points=[R / 2])[0] for a, b in zip(edges[:-1], edges[1:])]
+                assert np.allclose(s * ww, ref, rtol=1e-12, atol=1e-12 / R), (j, s)
         gaps.append(Nj - 1.0)
     gaps = np.array(gaps)
     # |N_j - 1| <= h_bar int |w| = h_bar * 2 F(R) = (8/3) h_bar / R  (proof of Lemma 4)
