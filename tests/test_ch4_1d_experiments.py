@@ -47,10 +47,23 @@ def test_fitted_orders(conv, kernel, method, window):
 
 
 def test_primary_variables_are_the_constant_kernel(conv):
+    """error(method, delta) is the constant-kernel error on the finest grid: recomputed by a
+    direct solve for two (method, delta) pairs, not read back from the dataset."""
+    from nlsph.ch4.dirichlet1d.kernels import get_kernel
+    from nlsph.ch4.dirichlet1d.problems import HOMOGENEOUS
+    from nlsph.ch4.dirichlet1d.solve import solve
+
     assert conv["error"].dims == ("method", "delta")
     assert conv["discretization_error"].dims == ("method", "delta")
-    assert np.array_equal(conv["error"].values,
-                          conv["error_by_kernel"].sel({"kernel": "constant"}).values)
+    m = QUICK["dirichlet_1d"]["m"]
+    for method, delta in (("proposed", 0.05), ("morris", 0.0125)):
+        x, u = solve(method, get_kernel("constant"), delta, m[-1], HOMOGENEOUS)
+        direct = np.abs(u - HOMOGENEOUS.u(x)).max()
+        assert float(conv["error"].sel({"method": method, "delta": delta})) == pytest.approx(direct, rel=1e-12)
+        xc, uc = solve(method, get_kernel("constant"), delta, m[-2], HOMOGENEOUS)
+        disc = np.abs(uc - u[::m[-1] // m[-2]]).max()
+        assert float(conv["discretization_error"].sel({"method": method, "delta": delta})) == \
+            pytest.approx(disc, rel=1e-12)
 
 
 def test_discretization_error_below_5_percent(conv):
@@ -77,10 +90,19 @@ def test_endpoint_value_constant_kernel(conv):
 
 
 def test_rate_table_passes(conv):
+    """The table's verdicts are those of the windows stated here (ORDERS), not only its own."""
     df = rate_table(conv)
     judged = df[df["pass"] != "as measured"]
     assert judged["pass"].astype(bool).all()
     assert df["disc_ok"].all()
+    thesis = {"proposed": 2.0, "constant": 1.0, "morris": 2.0}         # Props 9, 10, 11
+    hom = df[df.case == "homogeneous"]
+    for method, window in ORDERS:
+        rows = hom[hom.method == method]
+        if method in thesis:
+            assert (rows.expected_order == thesis[method]).all()
+        fit = rows.groupby("kernel").lsq_order.first()
+        assert ((fit >= window[0]) & (fit <= window[1])).all(), (method, fit)
 
 
 def test_hypotheses(hyp):
@@ -91,8 +113,18 @@ def test_hypotheses(hyp):
     assert (prop["lemma19_constant"] > 0.5).all()
     dense = prop["theorem11_ok"].notna()
     assert dense.any() and prop.loc[dense, "theorem11_ok"].astype(bool).all()
-    # Proposition 8: bounded uniformly in delta, close to the local value 1/pi^2
-    assert (df["norm2_inverse"] < 0.12).all() and (df["norm2_inverse"] > 0.095).all()
+    # Proposition 8: bounded uniformly in delta.  The local limit is 1/pi^2 (first Dirichlet
+    # eigenvalue pi^2 of -u'' on (0, 1)); the gap closes as delta -> 0 (monotonically in delta,
+    # at order >= 0.8: the operators converge at order 1 or 2).
+    inv_pi2 = 1 / np.pi**2
+    for (_, _), g in df.groupby(["kernel", "method"]):
+        g = g.sort_values("delta")
+        gap = np.abs(g["norm2_inverse"].values - inv_pi2)
+        assert np.all(np.diff(gap) > 0), gap
+        assert lsq_order(g["delta"].values, gap) >= 0.8
+    # pin: the uniform bound of Proposition 8 has no explicit constant; 0.12 is the measured
+    # maximum 0.1144 (constant method, delta = 0.1) rounded up
+    assert (df["norm2_inverse"] < 0.12).all()
 
 
 def test_truncation_lemma20(trunc):

@@ -24,7 +24,10 @@ def test_table_scaling_and_printed_values():
     rel = ds.relative_difference.values             # (printed - ours)/ours
     rounding = 0.5e-4 / np.array([PAPER_TABLE[d] for d in DELTAS]) * np.array([1e-4, 1e-5, 1e-6, 1e-7])
     assert rel[0] > 10 * rounding[0]                # the printed 2.9749e-4 is not a rounding of ours
-    assert np.all(np.abs(rel) < 4e-3)               # but within 0.4 percent, shrinking like delta^2
+    # pin (no theory for the printed numbers): they exceed ours by 0.342-0.356 delta^2 relative
+    # (measured); the window 0.33-0.37 would catch a change of the bracket by 1e-4 relative at
+    # delta = 0.1
+    assert np.all((rel / np.array(DELTAS) ** 2 > 0.33) & (rel / np.array(DELTAS) ** 2 < 0.37))
     assert np.all(np.diff(np.log(np.abs(rel))) / np.diff(np.log(DELTAS)) > 1.8)
 
 
