@@ -14,6 +14,11 @@ REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 
 
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers", "slow: heavy cases (quick-config sizes); excluded by default, run with -m slow")
+
+
 def load_config(name: str = "quick.yaml") -> dict:
     return yaml.safe_load((REPO / "config" / name).read_text())
 

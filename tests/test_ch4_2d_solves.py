@@ -63,27 +63,84 @@ def _quick_block():
     return yaml.safe_load((REPO / "config" / "quick.yaml").read_text())["ch4_2d"]["dirichlet_2d"]
 
 
+# Default: deltas 0.4, 0.2, 0.1 at h = delta/3 (grids 30..120, a few seconds); the quick
+# config's 0.2, 0.1, 0.05 (grids 60..240, about a minute) runs with -m slow.
+SMALL = {"deltas": [0.4, 0.2, 0.1], "h_ratio": 3, "methods": ["proposed", "morris", "constant"],
+         "refine": False, "map_delta": None}
+
+
+@pytest.fixture(scope="module")
+def small():
+    return run(SMALL)
+
+
 @pytest.fixture(scope="module")
 def quick():
     cfg = dict(_quick_block(), refine=False, map_delta=None)
     return run(cfg)
 
 
+LEVELS = ["small", pytest.param("quick", marks=pytest.mark.slow)]
+
+
+@pytest.mark.parametrize("levels", LEVELS)
 @pytest.mark.parametrize("method,window", [("proposed", (1.7, 2.3)),   # Proposition 12
                                            ("morris", (1.7, 2.3)),     # measured; thesis says 1
                                            ("constant", (0.8, 1.3))])  # Proposition 10
-def test_fitted_orders_quick(quick, method, window):
-    df = rate_table(quick)
-    fit = df[df.method == method].lsq_order.iloc[0]
+def test_fitted_orders(request, levels, method, window):
+    ds = request.getfixturevalue(levels)
+    e = ds.error.sel({"method": method}).values
+    fit = float(np.polyfit(np.log(ds.delta.values), np.log(e), 1)[0])
     assert window[0] <= fit <= window[1], f"{method}: fitted order {fit:.3f}"
+    df = rate_table(ds)
+    assert df[df.method == method].lsq_order.iloc[0] == pytest.approx(fit)
 
 
-def test_max_error_location_quick(quick):
-    s = quick.sel({"method": "proposed"})
-    h = quick.delta.values / quick.attrs["h_ratio"]
+@pytest.mark.parametrize("levels", LEVELS)
+def test_max_error_location(request, levels):
+    ds = request.getfixturevalue(levels)
+    s = ds.sel({"method": "proposed"})
+    h = ds.delta.values / ds.attrs["h_ratio"]
     assert np.all(s.r_max.values - 1.0 < 2 * h)                     # at the nodes next to the circle
-    m = quick.sel({"method": "morris"})
-    assert np.all(m.r_max.values - 1.0 > 0.1 * quick.delta.values)  # inside the layer, off the circle
+    m = ds.sel({"method": "morris"})
+    assert np.all(m.r_max.values - 1.0 > 0.1 * ds.delta.values)     # inside the layer, off the circle
+
+
+def test_refined_level_and_error_map():
+    """run_level with refine=True and a map window, against solves done here on both grids."""
+    from nlsph.ch4.dirichlet2d.experiments import merge, run_level
+
+    lv = {"method": "proposed", "delta": 0.4, "h_ratio": 3, "refine": True, "map_window": 1.5}
+    ds = run_level(lv)
+    sols = {}
+    for N in (30, 60):
+        D = Discretization("proposed", 0.4, N)
+        u = D.solve(mf.source(D.x[:, 0], D.x[:, 1]))
+        full = np.full(N * N, np.nan)
+        full[D.idx] = u - mf.exact(D.x[:, 0], D.x[:, 1])
+        sols[N] = (D, u, full.reshape(N, N))
+    (Dc, uc, ec), (Df, uf, ef) = sols[30], sols[60]
+    assert float(ds.error) == pytest.approx(np.nanmax(np.abs(ef)), rel=1e-6)
+    assert float(ds.error_coarse) == pytest.approx(np.nanmax(np.abs(ec)), rel=1e-6)
+    # discretization error: |u_h - u_{h/2}| on the coarse nodes (every other fine node)
+    common = (ef[::2, ::2] + mf.exact(*np.meshgrid(-2 + Dc.h * np.arange(30), -2 + Dc.h * np.arange(30),
+                                                   indexing="ij")))
+    disc = np.nanmax(np.abs(common.ravel()[Dc.idx] - uc))
+    assert float(ds.discretization_error) == pytest.approx(disc, rel=1e-6)
+    assert 0 < float(ds.discretization_error) < float(ds.error_coarse)
+    # the map is the coarse-grid error on |x_i| <= 1.5, NaN in the hole
+    x = -2 + Dc.h * np.arange(30)
+    sel = np.abs(x) <= 1.5 + 1e-12
+    assert np.allclose(ds.map_x1.values, x[sel]) and np.allclose(ds.map_x2.values, x[sel])
+    ref = ec[np.ix_(sel, sel)]
+    got = ds.error_map.values
+    assert np.array_equal(np.isnan(got), np.isnan(ref))
+    assert np.allclose(got[~np.isnan(got)], ref[~np.isnan(ref)], rtol=1e-5, atol=1e-7)   # float32
+    merged = merge({"deltas": [0.4], "h_ratio": 3, "methods": ["proposed"], "map_delta": 0.4}, [ds])
+    assert merged.error_map.dims == ("method", "map_x1", "map_x2")
+    assert np.array_equal(merged.error_map.sel({"method": "proposed"}).values, got, equal_nan=True)
+    assert float(merged.discretization_error.sel({"method": "proposed", "delta": 0.4})) == \
+        float(ds.discretization_error)
 
 
 def test_config_errors_name_key_and_rule():
