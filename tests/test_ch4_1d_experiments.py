@@ -33,7 +33,8 @@ def trunc():
 
 
 # (method, window of the least-squares order in delta): Props 9, 10, 11; the capped
-# variant has no prediction, the window records the measured first order (layer truncation O(1/delta)).
+# variant has no prediction: its window is a pin on the measured first order (its layer
+# truncation is O(1/delta), which suggests order 1 but proves nothing).
 ORDERS = [("proposed", (1.85, 2.15)), ("constant", (0.9, 1.2)), ("morris", (1.85, 2.15)),
           ("morris_capped", (0.9, 1.25))]
 
@@ -127,10 +128,22 @@ def test_hypotheses(hyp):
     assert (df["norm2_inverse"] < 0.12).all()
 
 
+# order in delta of max |T|: bulk O(delta^2); layer O(1) for proposed and Morris (Lemma 20,
+# section 4.2), O(1/delta) for the constant extension -- windows stated here
+TRUNC_ORDERS = {"proposed": (-0.15, 0.15), "morris": (-0.15, 0.15), "constant": (-1.15, -0.75)}
+
+
 def test_truncation_lemma20(trunc):
     df = truncation_table(trunc)
     judged = df[df["pass"] != "as measured"]
     assert judged["pass"].astype(bool).all()
+    d = trunc["delta"].values
+    for kernel in trunc["kernel"].values:
+        for method, window in TRUNC_ORDERS.items():
+            sel = {"kernel": kernel, "method": method}
+            p = lsq_order(d, trunc["truncation_layer_max"].sel(sel).values)
+            assert window[0] <= p <= window[1], (kernel, method, p)
+            assert 1.85 <= lsq_order(d, trunc["truncation_bulk_max"].sel(sel).values) <= 2.15
     r = trunc["lemma20_ratio"].sel({"method": "proposed"}).values
     assert (r.max(-1) / r.min(-1) < 1.3).all()
 

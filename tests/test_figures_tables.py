@@ -441,3 +441,28 @@ def test_model_comparison_recomputes_model_II_when_configs_differ():
     same = xr.Dataset(attrs={"config_json": json.dumps({**cfg, "model": "II", "kernel": "bspline"})})
     ds3, how = _reuse_or_rerun(cfg, same)
     assert ds3 is same and how.startswith("reused")
+
+
+# ----------------------------------------------------------------------------- chapter 4 (1D)
+def test_fig4_error_1d_plots_the_dataset():
+    from nlsph.ch4.dirichlet1d import figures as f41
+
+    d = np.array([0.1, 0.05, 0.025])
+    methods = ["proposed", "constant", "morris", "morris_capped"]
+    e = RNG.uniform(1e-4, 1e-2, (4, 3))
+    ebk = RNG.uniform(1e-4, 1e-2, (2, 4, 3))
+    ds = xr.Dataset({"error": (("method", "delta"), e), "discretization_error": (("method", "delta"), e / 40),
+                     "error_by_kernel": (("kernel", "method", "delta"), ebk),
+                     "error_inhomogeneous": (("kernel", "route", "delta"), RNG.uniform(1e-4, 1e-2, (2, 2, 3)))},
+                    coords={"method": methods, "delta": d, "kernel": ["constant", "linear"],
+                            "route": ["lifting", "modified_gradient"]})
+    fig = f41.fig4_error(ds)
+    ax = fig.axes[0]
+    for i, m in enumerate(methods):
+        ln = _line(ax, f41.LABELS[m])
+        assert np.array_equal(ln.get_xdata(), d) and np.array_equal(ln.get_ydata(), e[i])
+    assert np.array_equal(_line(ax, "proposed, linear kernel").get_ydata(), ebk[1, 0])
+    ys = [ln.get_ydata() for ln in ax.get_lines()]
+    assert any(np.array_equal(y, e[2] / 40) for y in ys)
+    assert np.array_equal(_line(ax, r"proposed, $u=e^x$ (both routes)").get_ydata(),
+                          ds.error_inhomogeneous.sel(kernel="constant", route="modified_gradient").values)
