@@ -143,7 +143,7 @@ def test_full_disk_symbol_against_direct_quadrature(name):
         assert np.abs(got - ref).max() < 1e-12 * np.abs(ref).max()
 
 
-def _D_physical(u, x, th, kernel, delta, q=48):
+def _D_physical(u, x, th, kernel, delta, q=32):
     """D^n u(x) = 2 int_{H_n} w_delta(|s|) s/|s| . (u(x) - u(x - s)) ds (section 3.1.2),
     by polar Gauss quadrature with u evaluated at x - s (no symbol involved)."""
     k = get(kernel)

@@ -400,7 +400,9 @@ def test_ch3_benchmark_table(tmp_path, monkeypatch):
     tot = out[out.kind == "experiment_total"].iloc[0]
     assert tot.seconds == 1.5 and tot.job_seconds == 2.5
     sym = out[out.kind == "symbol"]
-    assert len(sym) == 4                                         # one per registered kernel
+    from nlsph.ch3.kernels import REGISTRY
+
+    assert sorted(sym["name"]) == sorted(REGISTRY)              # one row per registered kernel
     assert (sym.evaluations == 7 * 7 * 2).all()
     assert np.allclose(sym.per_second, sym.evaluations / sym.seconds)
     assert (out.kind == "symbol_2d_quadrature").sum() == 1
