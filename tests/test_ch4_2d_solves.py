@@ -63,9 +63,9 @@ def _quick_block():
     return yaml.safe_load((REPO / "config" / "quick.yaml").read_text())["ch4_2d"]["dirichlet_2d"]
 
 
-# Default: deltas 0.4, 0.2, 0.1 at h = delta/3 (grids 30..120, a few seconds); the quick
+# Default: deltas 0.4, 0.24, 0.15 at h = delta/3 (grids 30..80, about 3 s of CPU); the quick
 # config's 0.2, 0.1, 0.05 (grids 60..240, about a minute) runs with -m slow.
-SMALL = {"deltas": [0.4, 0.2, 0.1], "h_ratio": 3, "methods": ["proposed", "morris", "constant"],
+SMALL = {"deltas": [0.4, 0.24, 0.15], "h_ratio": 3, "methods": ["proposed", "morris", "constant"],
          "refine": False, "map_delta": None}
 
 
@@ -110,36 +110,36 @@ def test_refined_level_and_error_map():
     """run_level with refine=True and a map window, against solves done here on both grids."""
     from nlsph.ch4.dirichlet2d.experiments import merge, run_level
 
-    lv = {"method": "proposed", "delta": 0.4, "h_ratio": 3, "refine": True, "map_window": 1.5}
+    lv = {"method": "proposed", "delta": 0.5, "h_ratio": 3, "refine": True, "map_window": 1.5}
     ds = run_level(lv)
     sols = {}
-    for N in (30, 60):
-        D = Discretization("proposed", 0.4, N)
+    for N in (24, 48):
+        D = Discretization("proposed", 0.5, N)
         u = D.solve(mf.source(D.x[:, 0], D.x[:, 1]))
         full = np.full(N * N, np.nan)
         full[D.idx] = u - mf.exact(D.x[:, 0], D.x[:, 1])
         sols[N] = (D, u, full.reshape(N, N))
-    (Dc, uc, ec), (Df, uf, ef) = sols[30], sols[60]
+    (Dc, uc, ec), (Df, uf, ef) = sols[24], sols[48]
     assert float(ds.error) == pytest.approx(np.nanmax(np.abs(ef)), rel=1e-6)
     assert float(ds.error_coarse) == pytest.approx(np.nanmax(np.abs(ec)), rel=1e-6)
     # discretization error: |u_h - u_{h/2}| on the coarse nodes (every other fine node)
-    common = (ef[::2, ::2] + mf.exact(*np.meshgrid(-2 + Dc.h * np.arange(30), -2 + Dc.h * np.arange(30),
+    common = (ef[::2, ::2] + mf.exact(*np.meshgrid(-2 + Dc.h * np.arange(24), -2 + Dc.h * np.arange(24),
                                                    indexing="ij")))
     disc = np.nanmax(np.abs(common.ravel()[Dc.idx] - uc))
     assert float(ds.discretization_error) == pytest.approx(disc, rel=1e-6)
     assert 0 < float(ds.discretization_error) < float(ds.error_coarse)
     # the map is the coarse-grid error on |x_i| <= 1.5, NaN in the hole
-    x = -2 + Dc.h * np.arange(30)
+    x = -2 + Dc.h * np.arange(24)
     sel = np.abs(x) <= 1.5 + 1e-12
     assert np.allclose(ds.map_x1.values, x[sel]) and np.allclose(ds.map_x2.values, x[sel])
     ref = ec[np.ix_(sel, sel)]
     got = ds.error_map.values
     assert np.array_equal(np.isnan(got), np.isnan(ref))
     assert np.allclose(got[~np.isnan(got)], ref[~np.isnan(ref)], rtol=1e-5, atol=1e-7)   # float32
-    merged = merge({"deltas": [0.4], "h_ratio": 3, "methods": ["proposed"], "map_delta": 0.4}, [ds])
+    merged = merge({"deltas": [0.5], "h_ratio": 3, "methods": ["proposed"], "map_delta": 0.5}, [ds])
     assert merged.error_map.dims == ("method", "map_x1", "map_x2")
     assert np.array_equal(merged.error_map.sel({"method": "proposed"}).values, got, equal_nan=True)
-    assert float(merged.discretization_error.sel({"method": "proposed", "delta": 0.4})) == \
+    assert float(merged.discretization_error.sel({"method": "proposed", "delta": 0.5})) == \
         float(ds.discretization_error)
 
 
