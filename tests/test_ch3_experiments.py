@@ -157,8 +157,13 @@ def _energy_minus(kernel, delta, n_x=32):
     u = lambda y: np.sin(y) + np.cos(3 * y) / 2 + np.sin(7 * y) / 4          # noqa: E731
     wd = lambda s: float(k.w(s / delta, d=1)) / delta**2                     # noqa: E731
     x = 2 * np.pi * np.arange(n_x) / n_x
-    g = [-2 * quad(lambda s: wd(s) * (u(xj - s) - u(xj)), 0, delta, epsabs=1e-12, epsrel=1e-10,
-                   limit=200)[0] for xj in x]
+    beta = float(k.singular_power)                                        # w ~ r^-beta at 0
+    # integrand = s^(1 - beta) * [w s^beta] * [(u(x - s) - u(x))/s], the brackets smooth
+    du = lambda y: np.cos(y) - 1.5 * np.sin(3 * y) + 1.75 * np.cos(7 * y)   # noqa: E731
+    dq = lambda s, xj: (u(xj - s) - u(xj)) / s if s > 0 else -du(xj)         # noqa: E731
+    wb = lambda s: float(k.w(max(s, 1e-12 * delta) / delta, d=1)) * max(s, 1e-12 * delta) ** beta / delta**2  # noqa: E731
+    g = [-2 * quad(lambda s: wb(s) * dq(s, xj), 0, delta, weight="alg",
+                   wvar=(1.0 - beta, 0.0), epsabs=1e-13, epsrel=1e-12, limit=200)[0] for xj in x]
     return 2 * np.pi / n_x * np.sum(np.square(g))
 
 
