@@ -155,7 +155,6 @@ def _energy_minus(kernel, delta, n_x=32):
 
     k = kernel_1d(kernel)
     u = lambda y: np.sin(y) + np.cos(3 * y) / 2 + np.sin(7 * y) / 4          # noqa: E731
-    wd = lambda s: float(k.w(s / delta, d=1)) / delta**2                     # noqa: E731
     x = 2 * np.pi * np.arange(n_x) / n_x
     beta = float(k.singular_power)                                        # w ~ r^-beta at 0
     # integrand = s^(1 - beta) * [w s^beta] * [(u(x - s) - u(x))/s], the brackets smooth

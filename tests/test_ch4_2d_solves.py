@@ -119,7 +119,7 @@ def test_refined_level_and_error_map():
         full = np.full(N * N, np.nan)
         full[D.idx] = u - mf.exact(D.x[:, 0], D.x[:, 1])
         sols[N] = (D, u, full.reshape(N, N))
-    (Dc, uc, ec), (Df, uf, ef) = sols[24], sols[48]
+    (Dc, uc, ec), (_, _, ef) = sols[24], sols[48]
     assert float(ds.error) == pytest.approx(np.nanmax(np.abs(ef)), rel=1e-6)
     assert float(ds.error_coarse) == pytest.approx(np.nanmax(np.abs(ec)), rel=1e-6)
     # discretization error: |u_h - u_{h/2}| on the coarse nodes (every other fine node)
