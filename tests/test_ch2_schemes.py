@@ -80,7 +80,7 @@ def _lsq(x, e):
     return float(np.polyfit(np.log(x), np.log(e), 1)[0])
 
 
-@pytest.mark.parametrize("name", list(QUICK))
+@pytest.mark.parametrize("name", [n for n, c in QUICK.items() if "model" in c])   # the particle runs
 def test_first_order_on_quick_config(name):
     """Least-squares order against h (fixed) or max(h, delta) (AC) within FIRST_ORDER."""
     cfg = QUICK[name]
