@@ -440,7 +440,8 @@ def test_model_comparison_recomputes_model_II_when_configs_differ():
             h = 2 * np.pi / N
             ref = simulate_run("II", "bspline", 1, N, R(h), 0.125, 1.0, True)["error"]
             assert float(ds2.error.sel(path=p, scheme=1, N=N)) == ref
-    same = xr.Dataset(attrs={"config_json": json.dumps({**cfg, "model": "II", "kernel": "bspline"})})
+    # a model2_ac result with the same N, paths, schemes, c_dt, T is reused as it is
+    same = ds2.assign_attrs(config_json=json.dumps({**cfg, "model": "II", "kernel": "bspline"}))
     ds3, how = _reuse_or_rerun(cfg, same)
     assert ds3 is same and how.startswith("reused")
 
