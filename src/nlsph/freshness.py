@@ -82,8 +82,10 @@ def reconcile(jobs) -> dict[str, list[str]]:
         name = job.rule + (f"[{job.level}]" if job.level else "")
         if is_fresh(job):
             t = now + 1e-3 * depth                   # newer than every input and producer
-            for f in files:
-                os.utime(f, (t, t))
+            # Snakemake dates a job by its oldest product, log and benchmark files included
+            for f in [*files, job.log, job.benchmark]:
+                if os.path.exists(f):
+                    os.utime(f, (t, t))
             report["fresh"].append(name)
         else:
             for f in files:
