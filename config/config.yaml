@@ -123,5 +123,5 @@ ch4_2d:
   dirichlet_2d:          # §4.2.1 solves: proposed (4.10), Morris (4.6), constant (4.5)
     deltas: [0.2, 0.1, 0.05, 0.025]
     h_ratio: 4           # h = delta/4 and delta/8 (error on delta/8)
-    methods: [proposed, morris, constant]
+    methods: [proposed, morris, constant, morris_capped, morris_radial]
     map_delta: 0.05

@@ -122,5 +122,5 @@ ch4_2d:
   dirichlet_2d:
     deltas: [0.2, 0.1, 0.05]
     h_ratio: 3
-    methods: [proposed, morris, constant]
+    methods: [proposed, morris, constant, morris_capped, morris_radial]
     map_delta: 0.1

@@ -39,7 +39,7 @@ properties:
         type: array
         minItems: 1
         uniqueItems: true
-        items: {enum: [proposed, morris, constant]}
+        items: {enum: [proposed, morris, constant, morris_capped, morris_radial]}
         default: [proposed, morris, constant]
       refine:
         type: boolean

@@ -8,8 +8,9 @@ import numpy as np
 
 from nlsph.plotting import caption, reference_slope
 
-LABELS = {"proposed": "proposed (4.10)", "morris": "Morris (4.6)", "constant": "constant (4.5)"}
-MARKERS = {"proposed": "o", "morris": "s", "constant": "^"}
+LABELS = {"proposed": "proposed (4.10)", "morris": "Morris (4.6)", "constant": "constant (4.5)",
+          "morris_capped": "Morris, capped", "morris_radial": "Morris, radial distance"}
+MARKERS = {"proposed": "o", "morris": "s", "constant": "^", "morris_capped": "v", "morris_radial": "D"}
 
 
 def fig4_2d_table(ds):

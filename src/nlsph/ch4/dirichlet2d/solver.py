@@ -9,6 +9,9 @@ Three ways to close the nonlocal operator at the hole (§4.2, §4.2.1):
 ``morris``    eq. (4.6)/(4.7) in 2D: ghost values u(y) = -u(x) |(p-y)·n| / |x-p| for
               y in U (p the nearest boundary point, no cap: notes item 21).
 ``constant``  eq. (4.5): u = 0 in U.
+``morris_capped``  Morris with the SPH cap beta = min(1.5, 1 + d_ghost/d_fluid) (notes item 21),
+              d_ghost = |(p-y)·n| as in ``morris``.
+``morris_radial``  Morris with the ghost distance to the circle, d_ghost = 1 - |y|.
 
 Bulk nodes (whose whole stencil lies in Ω) use one moment-fitted stencil applied by
 FFT on the periodic grid; the remaining nodes within delta + h of the hole get
@@ -30,7 +33,8 @@ from . import geometry as geo
 from .weights import (REGION_BALL, REGION_BALL_OMEGA, REGION_STRIP, base_weights, fit_weights,
                       offsets)
 
-METHODS = ("proposed", "morris", "constant")
+METHODS = ("proposed", "morris", "constant", "morris_capped", "morris_radial")
+BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), notes item 21
 L_BOX = 4.0
 
 
@@ -124,6 +128,18 @@ class Discretization:
             m1n = d * (ml[:, 1] * n[:, 0] + ml[:, 2] * n[:, 1])
             # (w/|x-p|) int_{B\Ω} |(p - y)·n| dy, |(p-y)·n| = -(r-1) - z·n on the lens
             diag[cut] += w * (-(r[cut] - 1.0) * ml[:, 0] - m1n) / (r[cut] - 1.0)
+        elif self.method in ("morris_capped", "morris_radial"):
+            diag[:] = w * np.pi * d * d
+            lz1, lz2, lw = geo.lens_rule(x[cut], d)
+            n = x[cut] / r[cut, None]
+            dfl = (r[cut] - 1.0)[:, None]
+            if self.method == "morris_radial":
+                dgh = 1.0 - np.hypot(x[cut, 0, None] + lz1, x[cut, 1, None] + lz2)
+            else:
+                dgh = -dfl - (lz1 * n[:, :1] + lz2 * n[:, 1:])
+                dgh = np.minimum(dgh / dfl, BETA_MAX - 1.0) * dfl
+            # ghost value (1 - beta) u(x), beta = 1 + d_ghost/d_fluid (capped): w int_{B\Ω} (beta - 1) dy
+            diag[cut] += w * np.sum(lw * dgh, axis=1) / dfl[:, 0]
         else:
             diag[:] = w * M[:, 0]  # a(x) = w |B ∩ Ω|
             n = x[cut] / r[cut, None]
