@@ -57,6 +57,17 @@ ch4_1d:
     kernels: [constant, linear]
     n_xi: 300
     n_bulk: 2001
+  dirichlet_particles_1d:    # issue 13: the closures as particle schemes (uniform, perturbed)
+    kernel: linear
+    methods: [proposed, proposed_volfrac, constant, morris, morris_capped]
+    layouts: [uniform, perturbed_0.1, perturbed_0.3]
+    seeds: [0, 1, 2, 3]
+    fixed:               # delta/h fixed
+      - {ratio: 2, deltas: [0.2, 0.1, 0.05, 0.025, 0.0125]}
+      - {ratio: 4, deltas: [0.2, 0.1, 0.05, 0.025, 0.0125]}
+      - {ratio: 8, deltas: [0.2, 0.1, 0.05, 0.025, 0.0125]}
+    path_deltas: [0.2, 0.1, 0.05, 0.025]   # h = delta^2
+    continuum_m: 32      # grid collocation of dirichlet_1d for u_delta (discretization error)
 ch3:
   symbol_bounds:         # Theorem 7 / Lemma 10: |lam| bounds vs delta, half disk vs full disk vs G*
     kernels: [constant, linear, frac1, frac1.5]
@@ -125,3 +136,13 @@ ch4_2d:
     h_ratio: 4           # h = delta/4 and delta/8 (error on delta/8)
     methods: [proposed, morris, constant, morris_capped, morris_radial]
     map_delta: 0.05
+  dirichlet_particles_2d:    # issue 13: particle schemes around the hole (lattice, perturbed)
+    kernel: linear
+    methods: [proposed, proposed_volfrac, constant, morris, morris_capped, morris_radial]
+    layouts: [uniform, perturbed_0.1, perturbed_0.3]
+    seeds: [0, 1]
+    fixed:               # delta/h fixed; N = 4 ratio/delta must be an integer
+      - {ratio: 2, deltas: [0.4, 0.2, 0.1, 0.05]}
+      - {ratio: 4, deltas: [0.4, 0.2, 0.1]}
+      - {ratio: 8, deltas: [0.5, 0.4, 0.32]}
+    path_deltas: [0.4, 0.25, 0.2]          # h = delta^2 (4/delta^2 an integer)

@@ -56,6 +56,15 @@ ch4_1d:
     kernels: [constant, linear]
     n_xi: 60
     n_bulk: 201
+  dirichlet_particles_1d:
+    kernel: linear
+    methods: [proposed, proposed_volfrac, constant, morris, morris_capped]
+    layouts: [uniform, perturbed_0.3]
+    seeds: [0, 1]
+    fixed:
+      - {ratio: 4, deltas: [0.2, 0.1, 0.05]}
+    path_deltas: [0.2, 0.1]
+    continuum_m: 16
 ch3:
   symbol_bounds:
     kernels: [constant, frac1]
@@ -124,3 +133,11 @@ ch4_2d:
     h_ratio: 3
     methods: [proposed, morris, constant, morris_capped, morris_radial]
     map_delta: 0.1
+  dirichlet_particles_2d:
+    kernel: linear
+    methods: [proposed, proposed_volfrac, constant, morris, morris_capped, morris_radial]
+    layouts: [uniform, perturbed_0.3]
+    seeds: [0]
+    fixed:
+      - {ratio: 2, deltas: [0.4, 0.2, 0.1]}
+    path_deltas: [0.5, 0.4]

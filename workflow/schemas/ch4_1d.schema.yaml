@@ -4,7 +4,7 @@ description: >
   The experiments' check() adds: 0 < delta < 1/2, m/delta an integer, nested m levels.
 type: object
 propertyNames:
-  enum: [dirichlet_1d, dirichlet_1d_hypotheses, dirichlet_1d_truncation]
+  enum: [dirichlet_1d, dirichlet_1d_hypotheses, dirichlet_1d_truncation, dirichlet_particles_1d]
 $defs:
   deltas:
     type: array
@@ -65,3 +65,43 @@ properties:
       n_xi: {type: integer, minimum: 10, default: 300, description: "profile points on xi = x/delta in (0, 3]"}
       n_bulk: {type: integer, minimum: 10, default: 2001}
       beta_max: {$ref: "#/$defs/beta_max"}
+  dirichlet_particles_1d:
+    type: object
+    additionalProperties: false
+    required: [methods, layouts, seeds, fixed]
+    properties:
+      kernel: {enum: [constant, linear], default: linear, description: "particle kernel (normalised on the lattice)"}
+      methods:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [proposed, proposed_volfrac, constant, morris, morris_capped]}
+      layouts:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, pattern: "^(uniform|perturbed_[0-9.]+)$"}
+        description: "uniform, or perturbed_<a>: random displacement a*h (a < 1/2)"
+      seeds:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 0}
+      fixed:
+        type: array
+        description: "sweeps at fixed delta/h"
+        items:
+          type: object
+          additionalProperties: false
+          required: [ratio, deltas]
+          properties:
+            ratio: {type: integer, minimum: 1}
+            deltas:
+              type: array
+              minItems: 1
+              uniqueItems: true
+              items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      path_deltas:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        description: "the path h = delta^2"
+      continuum_m: {type: integer, minimum: 4, default: 32, description: "delta/h of the grid collocation giving u_delta"}

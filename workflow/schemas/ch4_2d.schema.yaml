@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: Chapter 4, §4.2.1 (2D, circular hole); one block per experiment rule.
 type: object
 propertyNames:
-  enum: [dirichlet_2d_table, dirichlet_2d]
+  enum: [dirichlet_2d_table, dirichlet_2d, dirichlet_particles_2d]
 properties:
   dirichlet_2d_table:
     type: object
@@ -54,3 +54,43 @@ properties:
         maximum: 2
         default: 1.5
         description: half-width of the stored error map
+  dirichlet_particles_2d:
+    type: object
+    additionalProperties: false
+    required: [methods, layouts, seeds, fixed]
+    properties:
+      kernel: {enum: [constant, linear], default: linear, description: "particle kernel (normalised on the lattice)"}
+      methods:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [proposed, proposed_volfrac, constant, morris, morris_capped, morris_radial]}
+      layouts:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, pattern: "^(uniform|perturbed_[0-9.]+)$"}
+        description: "uniform, or perturbed_<a>: random displacement a*h (a < 1/2)"
+      seeds:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 0}
+      fixed:
+        type: array
+        description: "sweeps at fixed delta/h"
+        items:
+          type: object
+          additionalProperties: false
+          required: [ratio, deltas]
+          properties:
+            ratio: {type: integer, minimum: 1}
+            deltas:
+              type: array
+              minItems: 1
+              uniqueItems: true
+              items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      path_deltas:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+        description: "the path h = delta^2"
+      rtol: {type: number, exclusiveMinimum: 0, default: 1.0e-8, description: "GMRES relative tolerance"}

@@ -6,6 +6,8 @@ T1 = "nlsph.ch4.dirichlet1d.tables:"
 F1 = "nlsph.ch4.dirichlet1d.figures:"
 T2 = "nlsph.ch4.dirichlet2d.tables:"
 F2 = "nlsph.ch4.dirichlet2d.figures:"
+TP = "nlsph.ch4.particles.tables:"
+FP = "nlsph.ch4.particles.figures:"
 
 CHAPTERS = [
     Chapter(
@@ -32,6 +34,14 @@ CHAPTERS = [
                                      "Chapter 4, 1D: truncation error (Lemma 20), bulk and layer"),),
                        figures=(Figure("fig4_truncation", F1 + "fig4_truncation",
                                        "Lemma 20: truncation error in the bulk and in the boundary layer."),)),
+            Experiment("dirichlet_particles_1d",
+                       tables=(Table("dirichlet_particles_1d", TP + "rate_table",
+                                     "Issue 13, 1D: the chapter-4 closures as particle schemes; observed order "
+                                     "against delta per method, layout, delta/h (expected: continuum order)"),),
+                       figures=(Figure("fig4_particles_1d", FP + "fig4_particles_1d",
+                                       "Beyond Props 9-11: particle-scheme error against delta, uniform and "
+                                       "perturbed particles, delta/h fixed and h = delta^2 (continuum orders "
+                                       "2, 2, 1, 1)."),)),
         ),
     ),
     Chapter(
@@ -51,6 +61,14 @@ CHAPTERS = [
                                        "Morris and constant extension."),
                                 Figure("fig4_2d_maps", F2 + "fig4_2d_maps",
                                        "§4.2.1: maps of u_delta,h - u around the hole."))),
+            Experiment("dirichlet_particles_2d",
+                       tables=(Table("dirichlet_particles_2d", TP + "rate_table",
+                                     "Issue 13, 2D (§4.2.1 hole): particle schemes; observed order against "
+                                     "delta per method, layout, delta/h (expected: continuum order)"),),
+                       figures=(Figure("fig4_particles_2d", FP + "fig4_particles_2d",
+                                       "Beyond §4.2.1: particle-scheme error against delta around the hole, "
+                                       "lattice and perturbed particles (continuum: proposed and Morris 2, "
+                                       "capped Morris and constant 1)."),)),
         ),
         summaries=(Summary("benchmark_ch4_2d", "nlsph.ch4.dirichlet2d.benchmark:write_benchmark",
                            "results/benchmarks/ch4_2d.csv", inputs=("dirichlet_2d",)),),

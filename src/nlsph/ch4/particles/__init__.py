@@ -1,0 +1,7 @@
+"""Chapter-4 Dirichlet methods as SPH-like particle schemes (issue 13).
+
+``layouts``  particles (uniform, perturbed), volumes and ghost particles in 1D and 2D;
+``schemes``  the particle operators of ``proposed``, ``constant``, ``morris`` and its
+             variants, assembled as sparse matrices from a cKDTree neighbour search;
+``experiments``  the sweeps of ``dirichlet_particles_1d`` and ``dirichlet_particles_2d``.
+"""

@@ -1,0 +1,231 @@
+"""Particle operators of the chapter-4 Dirichlet methods (sparse matrices, cKDTree search).
+
+Every method is  N u_i = sum_{j in Ω} V_j w_ij (u_i - u_j) + (boundary closure)  with
+w_ij = c w_delta(|x_j - x_i|) (c: the lattice normalisation of ``layouts``):
+
+``constant``  (4.5) zero-valued ghost particles:  + u_i sum_g V_g w_ig;
+``morris``    (4.6) ghost values u_g = -(d_g/d_i) u_i:  + u_i sum_g V_g w_ig beta_ig,
+              beta = 1 + d_g/d_i, d_i = dist(x_i, ∂Ω), d_g the ghost's distance to the
+              wall: in 2D to the tangent line at p(x_i), 1 - y_g·n_i, as ``dirichlet_2d``;
+``morris_capped``  beta = min(1.5, 1 + d_g/d_i) (notes item 21);
+``morris_radial``  (2D) d_g = 1 - |y_g|, the distance to the circle;
+``proposed``  (4.3)/(4.10) on interior particles only: in the delta-layer,
+              + G_i m_i, m_i = sum_j V_j w_ij (x_j - x_i)·n_i, G_i = sum_{j in I_i} V_j u_j /
+              sum_{j in I_i} V_j l_ij, with n_i the unit vector of sum_j V_j w_ij (x_j - x_i),
+              I_i = {|s| < delta, t < sqrt(delta^2 - s^2)} (t, s the coordinates of x_j - x_i
+              along and across n_i, notes item 24) and l_ij = sqrt(delta^2 - s^2) - t the
+              distance to the far arc: no distance to the boundary is computed;
+``proposed_volfrac``  the same with the particles next to the far arc weighted by the
+              fraction clip(l_ij/h_j + 1/2, 0, 1) of their cell inside I_i (h_j = V_j^(1/dim)):
+              with rho = 1 the integrand u of G does not vanish at the far arc, so the sharp
+              cut-off costs O(h/delta) relative in G (see notes/particles.md).
+
+The bulk part is V-weighted symmetric (diag(V) N symmetric); so are the ghost closures,
+which only add to the diagonal.  The proposed closure is not.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.spatial import cKDTree
+
+from .layouts import L_BOX, RadialKernel
+
+METHODS_1D = ("proposed", "proposed_volfrac", "constant", "morris", "morris_capped")
+METHODS_2D = ("proposed", "proposed_volfrac", "constant", "morris", "morris_capped", "morris_radial")
+BETA_MAX = 1.5
+
+
+@dataclass(frozen=True)
+class Wall1D:
+    """Ω = (0, 1): distances to the nearer wall."""
+
+    dim: int = 1
+    box: float | None = None
+
+    def layer(self, X, delta):
+        x = X[:, 0]
+        return np.minimum(x, 1.0 - x) < delta
+
+    def fluid_distance(self, X):
+        return np.minimum(X[:, 0], 1.0 - X[:, 0])
+
+    def ghost_distance(self, X, Y, variant):
+        return np.where(X[:, 0] < 0.5, -Y[:, 0], Y[:, 0] - 1.0)
+
+
+@dataclass(frozen=True)
+class Hole2D:
+    """Ω = [-2, 2]^2 \\ U, periodic, U the unit disk."""
+
+    dim: int = 2
+    box: float | None = L_BOX
+
+    def layer(self, X, delta):
+        return np.hypot(X[:, 0], X[:, 1]) < 1.0 + delta
+
+    def fluid_distance(self, X):
+        return np.hypot(X[:, 0], X[:, 1]) - 1.0
+
+    def ghost_distance(self, X, Y, variant):
+        if variant == "radial":
+            return 1.0 - np.hypot(Y[:, 0], Y[:, 1])
+        n = X / np.hypot(X[:, 0], X[:, 1])[:, None]
+        return 1.0 - np.sum(Y * n, axis=1)          # |(p - y)·n|, p = n
+
+
+def neighbour_pairs(X, Y, radius, box=None, self_pairs=False):
+    """Pairs (i, j, z_ij = Y_j - X_i) with |z| < radius (periodic in a box [-box/2, box/2)^d).
+
+    ``self_pairs`` keeps the pairs with z = 0 (X and Y the same set).
+    """
+    if box is None:
+        tx, ty = cKDTree(X), cKDTree(Y)
+    else:
+        tx = cKDTree((X + box / 2) % box, boxsize=box)
+        ty = cKDTree((Y + box / 2) % box, boxsize=box)
+    a = tx.sparse_distance_matrix(ty, radius, output_type="ndarray")
+    keep = a["v"] < radius
+    if not self_pairs:
+        keep &= a["v"] > 0
+    i, j = a["i"][keep], a["j"][keep]
+    z = Y[j] - X[i]
+    if box is not None:
+        z = (z + box / 2) % box - box / 2
+    return i, j, z
+
+
+@dataclass
+class ParticleOperator:
+    """Sparse matrix of one method on one particle set, with timings (s) of its parts."""
+
+    A: sp.csr_matrix
+    time_bulk: float
+    time_boundary: float
+    time_distances: float
+    n_ghost_pairs: int
+    max_ratio: float
+
+
+def bulk_matrix(X, V, delta, kernel: RadialKernel, c, geom):
+    """sum_j V_j w_ij (u_i - u_j) over the interior particles, and the pairs it used."""
+    i, j, z = neighbour_pairs(X, X, delta, geom.box)
+    wv = c * kernel(np.sqrt(np.sum(z * z, axis=1)), delta) * V[j]
+    n = len(X)
+    W = sp.csr_matrix((wv, (i, j)), shape=(n, n))
+    return (sp.diags(np.asarray(W.sum(axis=1)).ravel()) - W).tocsr(), (i, j, z, wv)
+
+
+def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=None):
+    """Particle operator of ``method`` (see the module docstring).
+
+    Parameters
+    ----------
+    X, V : ndarray (n, dim), (n,)
+        Interior particles and volumes.
+    Y, VY : ndarray (k, dim), (k,)
+        Ghost particles and volumes (used by ``constant`` and the Morris variants).
+    delta : float
+    kernel, c
+        Kernel and its lattice normalisation.
+    geom : Wall1D or Hole2D
+    bulk : tuple, optional
+        ``bulk_matrix(...)`` computed once per particle set.
+    """
+    t0 = time.perf_counter()
+    if bulk is None:
+        bulk = bulk_matrix(X, V, delta, kernel, c, geom)
+    B, (i, j, z, wv) = bulk
+    t1 = time.perf_counter()
+    n = len(X)
+    t_dist, npairs, max_ratio = 0.0, 0, np.nan
+    if method in ("proposed", "proposed_volfrac"):
+        ta = time.perf_counter()
+        lay = np.flatnonzero(geom.layer(X, delta))
+        pos = -np.ones(n, dtype=np.int64)
+        pos[lay] = np.arange(lay.size)
+        sel = pos[i] >= 0
+        li, lz, lw = pos[i[sel]], z[sel], wv[sel]
+        mom = np.zeros((lay.size, X.shape[1]))
+        np.add.at(mom, li, lw[:, None] * lz)
+        m = np.linalg.norm(mom, axis=1)                  # sum_j V_j w_ij (x_j - x_i)·n_i
+        nrm = mom / np.where(m > 0, m, 1.0)[:, None]     # m = 0: symmetric discrete ball, no closure
+        si, sj, sz = neighbour_pairs(X[lay], X, 2.3 * delta, geom.box, self_pairs=True)
+        t = np.sum(sz * nrm[si], axis=1)
+        s2 = np.sum(sz * sz, axis=1) - t * t
+        far = np.sqrt(np.clip(delta**2 - s2, 0.0, None))
+        ell = far - t
+        if method == "proposed":
+            phi = ((s2 < delta**2) & (ell > 0)).astype(float)
+        else:
+            phi = np.clip(ell / V[sj] ** (1.0 / X.shape[1]) + 0.5, 0.0, 1.0) * (s2 < delta**2)
+        inI = (phi > 0) & (m[si] > 0)
+        si, sj, ell, phi = si[inI], sj[inI], ell[inI], phi[inI]
+        D = np.bincount(si, weights=phi * V[sj] * ell, minlength=lay.size)
+        t_dist = time.perf_counter() - ta
+        G = sp.csr_matrix(((m[si] / D[si]) * phi * V[sj], (lay[si], sj)), shape=(n, n))
+        A = (B + G).tocsr()
+        npairs = int(si.size)
+    elif method in ("constant", "morris", "morris_capped", "morris_radial"):
+        gi, gj, gz = neighbour_pairs(X, Y, delta, geom.box)
+        wg = c * kernel(np.sqrt(np.sum(gz * gz, axis=1)), delta) * VY[gj]
+        beta = np.ones_like(wg)
+        if method != "constant":
+            ta = time.perf_counter()
+            ratio = geom.ghost_distance(X[gi], Y[gj], "radial" if method == "morris_radial" else "tangent") \
+                / geom.fluid_distance(X[gi])
+            t_dist = time.perf_counter() - ta
+            beta = 1.0 + ratio
+            if method == "morris_capped":
+                beta = np.minimum(beta, BETA_MAX)
+            max_ratio = float(ratio.max()) if ratio.size else 0.0
+        A = (B + sp.diags(np.bincount(gi, weights=wg * beta, minlength=n))).tocsr()
+        npairs = int(gi.size)
+    else:
+        raise ValueError(f"method must be one of {METHODS_2D}, got {method!r}")
+    return ParticleOperator(A, t1 - t0, time.perf_counter() - t1, t_dist, npairs, max_ratio)
+
+
+def asymmetry(A, V):
+    """||diag(V) A - (diag(V) A)^T||_F / ||diag(V) A||_F (0 for a V-weighted symmetric operator)."""
+    M = sp.diags(V) @ A
+    return float(spla.norm(M - M.T) / spla.norm(M))
+
+
+def solve_direct(A, f):
+    """Sparse LU solve and the 1-norm condition estimate ||A||_1 ||A^-1||_1 (onenormest)."""
+    lu = spla.splu(A.tocsc())
+    u = lu.solve(f)
+    n = A.shape[0]
+    inv = spla.LinearOperator((n, n), matvec=lu.solve, rmatvec=lambda v: lu.solve(v, trans="T"),
+                              dtype=float)
+    inv_norm = float(spla.onenormest(inv))
+    return u, inv_norm, float(spla.onenormest(A)) * inv_norm
+
+
+def amg_preconditioner(A_sym):
+    """Smoothed-aggregation V-cycle of a symmetric positive definite matrix (pyamg)."""
+    import pyamg
+
+    ml = pyamg.smoothed_aggregation_solver(A_sym.tocsr(), symmetry="symmetric", max_coarse=500)
+    return ml.aspreconditioner(cycle="V")
+
+
+def solve_gmres(A, f, M, rtol=1e-10, restart=60, maxiter=600):
+    """GMRES with preconditioner M; returns u and the number of inner iterations."""
+    it = [0]
+
+    def cb(_):
+        it[0] += 1
+
+    u, flag = spla.gmres(A, f, M=M, rtol=rtol, atol=0.0, restart=restart, maxiter=maxiter,
+                         callback=cb, callback_type="pr_norm")
+    res = np.linalg.norm(A @ u - f) / np.linalg.norm(f)
+    if flag != 0 and res > 1e-6:
+        raise RuntimeError(f"GMRES did not converge (flag {flag}, relative residual {res:.2e})")
+    return u, it[0]
