@@ -24,13 +24,13 @@ def _grid(ds, title):
         for b, r in enumerate(rats):
             ax = axs[a, b]
             for m in ds.method.values:
-                s = ds.error.sel(method=m, layout=lay, ratio=r)
+                s = ds.error.sel({"method": m, "layout": lay, "ratio": r})
                 ok = np.isfinite(s.values)
                 if ok.sum() == 0:
                     continue
                 ax.loglog(s.delta.values[ok], s.values[ok], MARKERS[str(m)] + "-", color=COLORS[str(m)],
                           ms=4, label=LABELS[str(m)])
-            s = ds.error.sel(method="constant", layout=lay, ratio=r)
+            s = ds.error.sel({"method": "constant", "layout": lay, "ratio": r})
             ok = np.isfinite(s.values)
             if ok.sum() >= 2:
                 d = s.delta.values[ok]

@@ -34,7 +34,7 @@ class RadialKernel:
 
     def __call__(self, s, delta):
         z = np.asarray(s, float) / delta
-        return np.where(z < 1.0, np.polynomial.polynomial.polyval(z, np.asarray(self.coeffs)), 0.0) \
+        return np.where(z < 1.0 - 1e-10, np.polynomial.polynomial.polyval(z, np.asarray(self.coeffs)), 0.0) \
             / delta ** (self.dim + 2)
 
 

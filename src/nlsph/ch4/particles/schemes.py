@@ -90,7 +90,7 @@ def neighbour_pairs(X, Y, radius, box=None, self_pairs=False):
         tx = cKDTree((X + box / 2) % box, boxsize=box)
         ty = cKDTree((Y + box / 2) % box, boxsize=box)
     a = tx.sparse_distance_matrix(ty, radius, output_type="ndarray")
-    keep = a["v"] < radius
+    keep = a["v"] < radius * (1.0 - 1e-10)            # lattice points on the sphere: outside
     if not self_pairs:
         keep &= a["v"] > 0
     i, j = a["i"][keep], a["j"][keep]

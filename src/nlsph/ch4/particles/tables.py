@@ -19,10 +19,10 @@ def rate_table(ds) -> pd.DataFrame:
     """
     rows = []
     for m in ds.method.values:
-        exp = float(ds.expected_order.sel(method=m))
+        exp = float(ds.expected_order.sel({"method": m}))
         for lay in ds.layout.values:
             for r in ds.ratio.values:
-                s = ds.sel(method=m, layout=lay, ratio=r)
+                s = ds.sel({"method": m, "layout": lay, "ratio": r})
                 ok = np.isfinite(s.error.values)
                 if ok.sum() < 2:
                     continue

@@ -1,0 +1,119 @@
+"""Particle schemes of the chapter-4 Dirichlet closures (issue 13): exactness, ghosts, cap, orders."""
+
+import numpy as np
+import pytest
+
+from nlsph.ch4.experiments import dirichlet_particles_1d as p1
+from nlsph.ch4.experiments import dirichlet_particles_2d as p2
+from nlsph.ch4.particles import layouts as lo
+from nlsph.ch4.particles import schemes as sc
+
+
+def _set_1d(N, delta, amplitude=0.0, seed=0, kernel="linear"):
+    x, V = lo.particles_1d(N, amplitude, np.random.default_rng(seed))
+    xg, VY = lo.ghosts_1d(N, delta)
+    k = lo.get_kernel(1, kernel)
+    return x[:, None], V, xg[:, None], VY, k, lo.lattice_normalization(k, delta, 1.0 / N)
+
+
+@pytest.mark.parametrize("kernel", ["constant", "linear"])
+def test_uniform_bulk_exact_on_quadratics_1d(kernel):
+    # lattice-normalised particle sums give -u'' of a quadratic exactly, as the grid collocation
+    X, V, _, _, k, c = _set_1d(80, 0.1, kernel=kernel)
+    B, _ = sc.bulk_matrix(X, V, 0.1, k, c, sc.Wall1D())
+    u = 3 * X[:, 0] ** 2 - X[:, 0]
+    bulk = (X[:, 0] > 0.1 + 1e-12) & (X[:, 0] < 0.9 - 1e-12)
+    assert np.abs(B @ u - (-6.0))[bulk].max() < 1e-9
+
+
+def test_uniform_bulk_exact_on_quadratics_2d():
+    N, delta = 40, 0.4
+    X, V = lo.particles_2d(N, 0.0, None)
+    k = lo.get_kernel(2, "linear")
+    c = lo.lattice_normalization(k, delta, lo.L_BOX / N)
+    B, _ = sc.bulk_matrix(X, V, delta, k, c, sc.Hole2D())
+    u = X[:, 0] ** 2 + 2 * X[:, 1] ** 2 + X[:, 0] * X[:, 1]
+    r = np.hypot(X[:, 0], X[:, 1])
+    inner = (r > 1 + delta) & (np.abs(X).max(axis=1) < 2 - delta)   # no hole, no periodic wrap
+    assert np.abs(B @ u - (-6.0))[inner].max() < 1e-9
+
+
+def test_morris_exact_on_linear_functions_uniform_1d():
+    # ghost values -(d_g/d_i) u_i continue u = x exactly on the lattice: N u = -u'' = 0
+    X, V, Y, VY, k, c = _set_1d(40, 0.1)
+    A = sc.assemble("morris", X, V, Y, VY, 0.1, k, c, sc.Wall1D()).A
+    left = X[:, 0] < 0.3
+    assert np.abs(A @ X[:, 0])[left].max() < 1e-9
+    Ac = sc.assemble("morris_capped", X, V, Y, VY, 0.1, k, c, sc.Wall1D()).A
+    assert np.abs(Ac @ X[:, 0])[left].max() > 1.0          # the cap breaks it
+
+
+def test_ghost_distances():
+    g = sc.Hole2D()
+    X = np.array([[1.5, 0.0], [1.5, 0.0]])
+    Y = np.array([[0.8, 0.3], [0.8, 0.3]])
+    assert np.allclose(g.ghost_distance(X, Y, "tangent"), 0.2)
+    assert np.allclose(g.ghost_distance(X, Y, "radial"), 1.0 - np.hypot(0.8, 0.3))
+    assert np.allclose(g.fluid_distance(X), 0.5)
+    w = sc.Wall1D()
+    assert np.allclose(w.ghost_distance(np.array([[0.1], [0.9]]), np.array([[-0.05], [1.07]]), "tangent"),
+                       [0.05, 0.07])
+    assert np.allclose(w.fluid_distance(np.array([[0.1], [0.9]])), [0.1, 0.1])
+    Yg, _ = lo.ghosts_2d(40, 0.3)
+    r = np.hypot(Yg[:, 0], Yg[:, 1])
+    assert (r <= 1).all() and (r > 1 - 0.3 - 0.1).all()
+    xg, _ = lo.ghosts_1d(40, 0.1)
+    assert np.isclose(xg[xg < 0].min(), -0.1125) and (xg[xg > 0] > 1).all()
+
+
+def test_morris_capped_beta_at_most_1_5():
+    X, V, Y, VY, k, c = _set_1d(100, 0.1, amplitude=0.3, seed=3)
+    geom = sc.Wall1D()
+    bulk = sc.bulk_matrix(X, V, 0.1, k, c, geom)
+    ghost = {m: (sc.assemble(m, X, V, Y, VY, 0.1, k, c, geom, bulk).A - bulk[0]).diagonal()
+             for m in ("constant", "morris", "morris_capped")}
+    assert (ghost["morris_capped"] <= 1.5 * ghost["constant"] * (1 + 1e-12)).all()
+    assert (ghost["morris"] > 1.5 * ghost["constant"] * (1 + 1e-6)).any()
+    assert (ghost["morris_capped"] >= ghost["constant"] * (1 - 1e-12)).all()
+
+
+def test_check_rejects_non_integer_grids():
+    cfg = {"methods": ["morris"], "layouts": ["uniform"], "seeds": [0],
+           "fixed": [{"ratio": 3, "deltas": [0.07]}]}
+    with pytest.raises(ValueError, match="not an integer"):
+        p1.check("dirichlet_particles_1d", cfg)
+    with pytest.raises(ValueError, match="morris_radial"):
+        p1.check("dirichlet_particles_1d", {**cfg, "methods": ["morris_radial"],
+                                            "fixed": [{"ratio": 4, "deltas": [0.1]}]})
+
+
+# fitted orders on uniform particles, delta/h = 4, delta = 0.1, 0.05, 0.025 (continuum orders:
+# Morris 2, capped Morris and constant 1; proposed at least 2 once the far-arc cells are
+# weighted: its layer truncation error decreases on particles, measured 2.3 on these levels)
+WINDOWS = {"morris": (1.7, 2.3), "proposed_volfrac": (1.8, 3.0), "constant": (0.8, 1.2),
+           "morris_capped": (0.8, 1.2)}
+
+
+def test_fitted_orders_uniform_1d():
+    cfg = {"kernel": "linear", "methods": list(WINDOWS), "layouts": ["uniform"], "seeds": [0],
+           "fixed": [{"ratio": 4, "deltas": [0.1, 0.05, 0.025]}], "continuum_m": 16}
+    ds = p1.run(cfg)
+    for m, (lo_, hi) in WINDOWS.items():
+        e = ds.error.sel({"method": m, "layout": "uniform", "ratio": "4"}).values
+        order = np.polyfit(np.log(ds.delta.values), np.log(e), 1)[0]
+        assert lo_ <= order <= hi, (m, order)
+    # the particle solution of Morris matches the continuum solution to a few % of its error
+    assert float(ds.discretization_share.sel({"method": "morris", "layout": "uniform", "ratio": "4"}).max()) < 0.1
+
+
+def test_2d_level_symmetry_and_variants():
+    cfg = {"kernel": "linear", "methods": ["proposed", "morris", "morris_radial", "morris_capped"],
+           "layouts": ["uniform"], "seeds": [0], "fixed": [{"ratio": 2, "deltas": [0.4]}]}
+    p2.check("dirichlet_particles_2d", cfg)
+    ds = p2.run_level(list(p2.levels(cfg).values())[0])
+    asym = ds.asymmetry.sel({"layout": "uniform"})
+    assert float(asym.sel({"method": "morris"})) < 1e-12 and float(asym.sel({"method": "proposed"})) > 1e-3
+    e = ds.error.sel({"layout": "uniform"})
+    assert np.isfinite(e.values).all()
+    assert float(e.sel({"method": "morris_radial"})) != float(e.sel({"method": "morris"}))
+    assert float(ds.max_ratio.sel({"layout": "uniform", "method": "morris"})) > 1.0
