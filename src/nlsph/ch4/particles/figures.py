@@ -48,11 +48,11 @@ def _grid(ds, title):
 
 def fig4_particles_1d(ds):
     """Error against delta per method; rows: layouts, columns: delta/h = 2, 4, 8 and h = delta^2."""
-    return _grid(ds, "1D particle schemes, max over seeds; slopes 1 (solid) and 2 (dashed). Continuum "
+    return _grid(ds, "1D particle schemes, max over seeds; reference slopes 1 (dotted) and 2 (dashed). Continuum "
                      "orders: proposed 2, Morris 2, capped Morris 1, constant 1")
 
 
 def fig4_particles_2d(ds):
     """The same for the §4.2.1 hole."""
-    return _grid(ds, "2D particle schemes around the hole (§4.2.1), max over seeds; slopes 1 and 2. "
+    return _grid(ds, "2D particle schemes around the hole (§4.2.1), max over seeds; reference slopes 1 (dotted) and 2 (dashed). "
                      "Continuum orders (dirichlet_2d): proposed 2, Morris 2 (thesis: 1), capped 1, constant 1")
