@@ -59,8 +59,8 @@ def fig4_2d_error(ds):
     ax.legend(fontsize=8)
     ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xticks(d, [f"{v:g}" for v in d])
-    caption(fig, "§4.2.1 solves, h = δ/(2 h_ratio): proposed (4.10) and Morris order 2, "
-                 "constant order 1 (thesis: 2, 1, 1)")
+    caption(fig, "§4.2.1 solves, h = δ/(2 h_ratio): proposed (4.10) and Morris order 2 (radial "
+                 "distance too), capped Morris and constant order 1 (thesis: 2, 1, 1)")
     return fig
 
 
