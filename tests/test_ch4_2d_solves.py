@@ -95,5 +95,6 @@ def test_config_errors_name_key_and_rule():
         validate_chapter(bad, "ch4_2d", SCHEMA, MOD)
     with pytest.raises(ValueError, match="map_delta"):
         check("dirichlet_2d", {"deltas": [0.2, 0.1], "h_ratio": 4, "map_delta": 0.05})
-    for f in ("config.yaml", "quick.yaml"):
-        validate_chapter(yaml.safe_load((REPO / "config" / f).read_text()), "ch4_2d", SCHEMA, MOD)
+    for f in ("config.yaml", "quick.yaml"):   # every block, each by its own experiment's check
+        validate_chapter(yaml.safe_load((REPO / "config" / f).read_text()), "ch4_2d", SCHEMA,
+                         "nlsph.ch4.experiments")
