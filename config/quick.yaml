@@ -35,12 +35,53 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [160, 320, 640]
     c_dt: 0.125
+  # --- stress tests (issue 12), reduced
+  stress_cfl:
+    models: ["I", "II"]
+    horizons: [fixed, h2]
+    delta: 0.2
+    N: [40, 80]
+    ratios: [0.5, 1, 2, 4, 8, 16]
+    r_max: 64
+    n_bisect: 4
+    times: [0.0, 1.0]
+  stress_long_time:
+    models: ["I", "II"]
+    horizons: [fixed, h2]
+    N: 64
+    times: [1, 4, 10]
+    c_dt: {"I": 0.25, "II": 0.125}
+  stress_disorder:
+    models: ["I", "II"]
+    horizons: ["4h"]
+    amplitudes: [0.0, 0.4]
+    seeds: [0]
+    N: [80, 160, 320]
+    c_dt: {"I": 0.25, "II": 0.125}
+  stress_horizon:
+    models: ["I", "II"]
+    N: [80, 160, 320]
+    c_dt: {"I": 0.25, "II": 0.125}
+  stress_viscosity:
+    horizons: [fixed]
+    N: [80, 160]
+    mu_factors: [1.0, 0.0]
+    c_dt: 0.125
+  work_precision_ch2:    # error against time of the particle updates, NumPy baseline beside
+    models: ["I", "II"]
+    schemes: [1, 2]
+    paths: ["4h", "sqrt_h", "h2"]
+    delta: 0.2
+    N: [80, 160]
+    c_dt: {"I": 0.25, "II": 0.125}
+    repeats: 3
+    baseline_N_max: 80
 ch4_1d:
   dirichlet_1d:
     deltas: [0.1, 0.05, 0.025, 0.0125]
     methods: [proposed, constant, morris, morris_capped]
     kernels: [constant, linear]
-    m: [8, 16, 32]
+    m: [16, 32, 64]     # the paper's grids: comparable with the archive (make review)
     beta_max: 1.5
     profile_xi_max: 4.0
   dirichlet_1d_hypotheses:
@@ -56,6 +97,19 @@ ch4_1d:
     kernels: [constant, linear]
     n_xi: 60
     n_bulk: 201
+  # --- stress test (issue 12), reduced
+  stress_boundary:
+    methods: [proposed, morris, morris_capped]
+    kernel: constant
+    deltas: [0.1]
+    m: 8
+    eps: [0.5, 1.0e-3, 1.0e-6]
+  work_precision_ch4_1d:
+    deltas: [0.1, 0.05, 0.025]
+    methods: [proposed, constant, morris, morris_capped]
+    kernels: [constant]
+    m: 8
+    repeats: 3
   dirichlet_particles_1d:
     kernel: linear
     methods: [proposed, proposed_volfrac, constant, morris, morris_capped]
@@ -93,7 +147,7 @@ ch3:
     kernel: constant
     delta: [0.1, 0.05, 0.025]
     n_angle_over_pi: [0.0, 0.2]
-    N: 32
+    N: 64
     seed: 1
   navier_steady:
     kernel: constant
@@ -124,15 +178,39 @@ ch3:
     path_delta0: 0.4
     path_N0: 8
     path_levels: 3
+  # --- stress test (issue 12), reduced
+  stress_coercivity:
+    kernels: [constant]
+    N: [16, 32]
+    delta: [0.4, 0.1]
+    mu: 1.0
+    lame_lambda: 1.0
+    n_angle_over_pi: 0.0
+  work_precision_ch3:
+    kernel: constant
+    delta: 0.2
+    n_angle_over_pi: 0.2
+    N: [8, 16]
+    N_ref: 32
+    path_delta0: 0.4
+    path_N0: 8
+    path_levels: 2
+    repeats: 3
 ch4_2d:
   dirichlet_2d_table:
     deltas: [0.1, 0.05, 0.025, 0.0125]
     eps_ratio: 0.3333333333333333
   dirichlet_2d:
     deltas: [0.2, 0.1, 0.05]
-    h_ratio: 3
+    h_ratio: 4           # the paper's grids: comparable with the archive
     methods: [proposed, morris, constant, morris_capped, morris_radial]
-    map_delta: 0.1
+    map_delta: 0.05
+  work_precision_ch4_2d:
+    deltas: [0.4, 0.2]
+    h_ratio: 3
+    methods: [proposed, morris, constant]
+    repeats: 3
+    baseline_max_unknowns: 5000
   dirichlet_particles_2d:
     kernel: linear
     methods: [proposed, proposed_volfrac, constant, morris, morris_capped, morris_radial]

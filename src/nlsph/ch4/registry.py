@@ -6,6 +6,8 @@ T1 = "nlsph.ch4.dirichlet1d.tables:"
 F1 = "nlsph.ch4.dirichlet1d.figures:"
 T2 = "nlsph.ch4.dirichlet2d.tables:"
 F2 = "nlsph.ch4.dirichlet2d.figures:"
+STRESS = ("stress_cfl", "stress_long_time", "stress_disorder", "stress_horizon", "stress_viscosity",
+          "stress_coercivity", "stress_boundary")
 TP = "nlsph.ch4.particles.tables:"
 FP = "nlsph.ch4.particles.figures:"
 
@@ -34,6 +36,21 @@ CHAPTERS = [
                                      "Chapter 4, 1D: truncation error (Lemma 20), bulk and layer"),),
                        figures=(Figure("fig4_truncation", F1 + "fig4_truncation",
                                        "Lemma 20: truncation error in the bulk and in the boundary layer."),)),
+            # --- stress test (issue 12); also owns the combined stability table of all stress results
+            Experiment("stress_boundary",
+                       tables=(Table("stress_boundary", "nlsph.stability:table",
+                                     "stress_boundary: verdicts (issue 12 stress test)"),
+                               Table("stability", "nlsph.stability:stability",
+                                     "Stress tests of numerical stability (issue 12): every verdict",
+                                     inputs=STRESS)),
+                       figures=(Figure("fig_stress_boundary", "nlsph.stress_figures:stress_boundary",
+                                       "Section 4.1: condition number, ||M^-1|| and error against the end-node "
+                                       "distance from the wall; Morris (no cap) ill-conditioned like 1/distance."),)),
+        Experiment("work_precision_ch4_1d",
+                   figures=(Figure("work_precision_ch4_1d", "nlsph.workprecision_figures:work_precision",
+                                   "Work-precision (1D Dirichlet methods): error against the median wall time of the "
+                                   "computation per method, the baseline dashed; see tables work_precision "
+                                   "and time_to_error."),)),
             Experiment("dirichlet_particles_1d",
                        tables=(Table("dirichlet_particles_1d", TP + "rate_table",
                                      "Issue 13, 1D: the chapter-4 closures as particle schemes; observed order "
@@ -61,6 +78,11 @@ CHAPTERS = [
                                        "Morris and constant extension."),
                                 Figure("fig4_2d_maps", F2 + "fig4_2d_maps",
                                        "§4.2.1: maps of u_delta,h - u around the hole."))),
+        Experiment("work_precision_ch4_2d",
+                   figures=(Figure("work_precision_ch4_2d", "nlsph.workprecision_figures:work_precision",
+                                   "Work-precision (2D Dirichlet methods): error against the median wall time of the "
+                                   "computation per method, the baseline dashed; see tables work_precision "
+                                   "and time_to_error."),)),
             Experiment("dirichlet_particles_2d",
                        tables=(Table("dirichlet_particles_2d", TP + "rate_table",
                                      "Issue 13, 2D (§4.2.1 hole): particle schemes; observed order against "
