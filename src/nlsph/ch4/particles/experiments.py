@@ -86,6 +86,21 @@ VARS_2D = {"iterations": ("GMRES iterations of the solve (AMG V-cycle of the con
                           "matrix as preconditioner), max over seeds", "1")}
 
 
+COORDS = {"method": ("boundary closure (schemes.METHODS_1D / METHODS_2D)", "1"),
+           "layout": ("particle layout: uniform, or perturbed by a*h (perturbed_<a>)", "1"),
+           "ratio": ("sweep: delta/h fixed at this value, or the path h = delta^2", "1"),
+           "delta": ("horizon delta", "1"),
+           "seed": ("random seed of the perturbation", "1")}
+
+
+def _describe(ds, spec):
+    """long_name and units on every variable and coordinate (nlsph.io requires them)."""
+    for k, (name, units) in {**COORDS, **spec}.items():
+        if k in ds.variables:
+            ds[k].attrs.update(long_name=name, units=units)
+    return ds
+
+
 def _one_set(dim, cfg, d, N, layout, seed, methods, kernel, problem, continuum):
     """All methods on one particle set: dict method -> dict of scalars."""
     a = lo.layout_amplitude(layout)
@@ -191,7 +206,10 @@ def run_level_dim(dim: int, lv: dict) -> xr.Dataset:
     ds["kernel_normalization"] = ((), c)
     ds["n_particles"] = ((), float(npart))
     ds.attrs.update(ratio=lv["ratio"], delta=d, N=N)
-    return ds
+    return _describe(ds, {**VARS, **(VARS_1D if dim == 1 else VARS_2D),
+                          "error_seed": ("max_i |u_i - u(x_i)| per seed", "1"),
+                          "kernel_normalization": ("lattice normalisation c of the kernel", "1"),
+                          "n_particles": ("interior particles", "1")})
 
 
 def merge_dim(dim: int, cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
@@ -230,6 +248,7 @@ def merge_dim(dim: int, cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
                             {"long_name": "continuum order (thesis; dirichlet_1d/dirichlet_2d)", "units": "1"})
     ds.attrs["kernel"] = cfg.get("kernel", "linear")
     ds.attrs["beta_max"] = sc.BETA_MAX
+    _describe(ds, {})
     ds.attrs["thesis_reproduces"] = (
         "beyond the thesis (issue 13): the chapter-4 Dirichlet closures (4.3)/(4.10), (4.5), "
         "(4.6)-(4.7) as SPH-like particle schemes, " + ("1D, Props 9-11" if dim == 1 else "2D, §4.2.1"))
