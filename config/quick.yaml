@@ -110,6 +110,15 @@ ch4_1d:
     kernels: [constant]
     m: 8
     repeats: 3
+  dirichlet_particles_1d:
+    kernel: linear
+    methods: [proposed, proposed_volfrac, constant, morris, morris_capped]
+    layouts: [uniform, perturbed_0.3]
+    seeds: [0, 1]
+    fixed:
+      - {ratio: 4, deltas: [0.2, 0.1, 0.05]}
+    path_deltas: [0.2, 0.1]
+    continuum_m: 16
 ch3:
   symbol_bounds:
     kernels: [constant, frac1]
@@ -194,7 +203,7 @@ ch4_2d:
   dirichlet_2d:
     deltas: [0.2, 0.1, 0.05]
     h_ratio: 4           # the paper's grids: comparable with the archive
-    methods: [proposed, morris, constant]
+    methods: [proposed, morris, constant, morris_capped, morris_radial]
     map_delta: 0.05
   work_precision_ch4_2d:
     deltas: [0.4, 0.2]
@@ -202,3 +211,11 @@ ch4_2d:
     methods: [proposed, morris, constant]
     repeats: 3
     baseline_max_unknowns: 5000
+  dirichlet_particles_2d:
+    kernel: linear
+    methods: [proposed, proposed_volfrac, constant, morris, morris_capped, morris_radial]
+    layouts: [uniform, perturbed_0.3]
+    seeds: [0]
+    fixed:
+      - {ratio: 2, deltas: [0.4, 0.2, 0.1]}
+    path_deltas: [0.5, 0.4]

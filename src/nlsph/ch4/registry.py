@@ -8,6 +8,8 @@ T2 = "nlsph.ch4.dirichlet2d.tables:"
 F2 = "nlsph.ch4.dirichlet2d.figures:"
 STRESS = ("stress_cfl", "stress_long_time", "stress_disorder", "stress_horizon", "stress_viscosity",
           "stress_coercivity", "stress_boundary")
+TP = "nlsph.ch4.particles.tables:"
+FP = "nlsph.ch4.particles.figures:"
 
 CHAPTERS = [
     Chapter(
@@ -49,6 +51,14 @@ CHAPTERS = [
                                    "Work-precision (1D Dirichlet methods): error against the median wall time of the "
                                    "computation per method, the baseline dashed; see tables work_precision "
                                    "and time_to_error."),)),
+            Experiment("dirichlet_particles_1d",
+                       tables=(Table("dirichlet_particles_1d", TP + "rate_table",
+                                     "Issue 13, 1D: the chapter-4 closures as particle schemes; observed order "
+                                     "against delta per method, layout, delta/h (expected: continuum order)"),),
+                       figures=(Figure("fig4_particles_1d", FP + "fig4_particles_1d",
+                                       "Beyond Props 9-11: particle-scheme error against delta, uniform and "
+                                       "perturbed particles, delta/h fixed and h = delta^2 (continuum orders "
+                                       "2, 2, 1, 1)."),)),
         ),
     ),
     Chapter(
@@ -73,6 +83,14 @@ CHAPTERS = [
                                    "Work-precision (2D Dirichlet methods): error against the median wall time of the "
                                    "computation per method, the baseline dashed; see tables work_precision "
                                    "and time_to_error."),)),
+            Experiment("dirichlet_particles_2d",
+                       tables=(Table("dirichlet_particles_2d", TP + "rate_table",
+                                     "Issue 13, 2D (§4.2.1 hole): particle schemes; observed order against "
+                                     "delta per method, layout, delta/h (expected: continuum order)"),),
+                       figures=(Figure("fig4_particles_2d", FP + "fig4_particles_2d",
+                                       "Beyond §4.2.1: particle-scheme error against delta around the hole, "
+                                       "lattice and perturbed particles (continuum: proposed and Morris 2, "
+                                       "capped Morris and constant 1)."),)),
         ),
         summaries=(Summary("benchmark_ch4_2d", "nlsph.ch4.dirichlet2d.benchmark:write_benchmark",
                            "results/benchmarks/ch4_2d.csv", inputs=("dirichlet_2d",)),),

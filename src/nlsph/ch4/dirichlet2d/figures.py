@@ -8,8 +8,9 @@ import numpy as np
 
 from nlsph.plotting import caption, reference_slope
 
-LABELS = {"proposed": "proposed (4.10)", "morris": "Morris (4.6)", "constant": "constant (4.5)"}
-MARKERS = {"proposed": "o", "morris": "s", "constant": "^"}
+LABELS = {"proposed": "proposed (4.10)", "morris": "Morris (4.6)", "constant": "constant (4.5)",
+          "morris_capped": "Morris, capped", "morris_radial": "Morris, radial distance"}
+MARKERS = {"proposed": "o", "morris": "s", "constant": "^", "morris_capped": "v", "morris_radial": "D"}
 
 
 def fig4_2d_table(ds):
@@ -58,8 +59,8 @@ def fig4_2d_error(ds):
     ax.legend(fontsize=8)
     ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xticks(d, [f"{v:g}" for v in d])
-    caption(fig, "§4.2.1 solves, h = δ/(2 h_ratio): proposed (4.10) and Morris order 2, "
-                 "constant order 1 (thesis: 2, 1, 1)")
+    caption(fig, "§4.2.1 solves, h = δ/(2 h_ratio): proposed (4.10) and Morris order 2 (radial "
+                 "distance too), capped Morris and constant order 1 (thesis: 2, 1, 1)")
     return fig
 
 
