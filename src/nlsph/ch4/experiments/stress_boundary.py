@@ -6,7 +6,7 @@ constant extension (4.5) need no distances.  Per (method, delta, eps): 2-norm
 condition number of the collocation matrix, ||M^{-1}||_inf, ||M||_inf and the max
 error against the local solution of -u'' = f (u = x(1 - x)e^x), on the nodes of
 ``dirichlet1d.shifted`` (first and last node at eps h, h = delta/m).
-The 2D version is not done (see notes/stress.md).
+The 2D version is not done (see workflow/notes/stress.md).
 """
 
 from __future__ import annotations

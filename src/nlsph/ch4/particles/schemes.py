@@ -18,7 +18,7 @@ w_ij = c w_delta(|x_j - x_i|) (c: the lattice normalisation of ``layouts``):
 ``proposed_volfrac``  the same with the particles next to the far arc weighted by the
               fraction clip(l_ij/h_j + 1/2, 0, 1) of their cell inside I_i (h_j = V_j^(1/dim)):
               with rho = 1 the integrand u of G does not vanish at the far arc, so the sharp
-              cut-off costs O(h/delta) relative in G (see notes/particles.md).
+              cut-off costs O(h/delta) relative in G (see workflow/notes/particles.md).
 
 The bulk part is V-weighted symmetric (diag(V) N symmetric); so are the ghost closures,
 which only add to the diagonal.  The proposed closure is not.
