@@ -207,7 +207,7 @@ def test_shared_numerics_module_reruns_its_experiments(quick_run):
 
 @pytest.mark.slow
 def test_one_config_block_reruns_that_experiment(quick_run, tmp_path):
-    cfg = load_config()
+    cfg = yaml.safe_load((quick_run / "config/quick.yaml").read_text())
     cfg["ch2"]["model2_fixed"]["N"] = [80, 160, 321]
     assert set(dry(quick_run, write(tmp_path, cfg))) == {
         "model2_fixed", "table_model2_fixed", "fig2_3", "benchmark_ch2", *GLOBAL}
@@ -215,7 +215,7 @@ def test_one_config_block_reruns_that_experiment(quick_run, tmp_path):
 
 @pytest.mark.slow
 def test_adding_a_level_runs_that_level_and_the_merge(quick_run, tmp_path):
-    cfg = load_config()
+    cfg = yaml.safe_load((quick_run / "config/quick.yaml").read_text())
     d2 = cfg["ch4_2d"]["dirichlet_2d"]
     d2["deltas"] = [*d2["deltas"], 0.125] if 0.125 not in d2["deltas"] else d2["deltas"]
     planned = dry(quick_run, write(tmp_path, cfg))
