@@ -48,7 +48,7 @@ def write_html(df: pd.DataFrame, path, title: str = "") -> None:
     page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
             "<style>body{font-family:sans-serif;font-size:13px;margin:1em}"
             "table{border-collapse:collapse}td,th{padding:2px 8px;border-bottom:1px solid #ddd;"
-            "text-align:right}th{background:#f4f4f4}</style></head><body>"
+            "text-align:right;white-space:nowrap}th{background:#f4f4f4}</style></head><body>"
             f"<h3>{html.escape(title)}</h3><p>{html.escape(series_summary(df))}</p>{body}</body></html>\n")
     Path(path).write_text(page)
 
