@@ -303,8 +303,8 @@ def test_fig4_2d_error_and_maps_plot_the_dataset():
     ds = _ch4_2d()
     fig = f42.fig4_2d_error(ds)
     ax = fig.axes[0]
-    for m, lab in f42.LABELS.items():
-        ln = _line(ax, lab)
+    for m in ds.method.values:                                  # the methods the dataset has
+        ln = _line(ax, f42.LABELS[str(m)])
         assert np.array_equal(ln.get_xdata(), ds.delta.values)
         assert np.array_equal(ln.get_ydata(), ds.error.sel({"method": m}).values)
     ys = [ln.get_ydata() for ln in ax.get_lines()]
