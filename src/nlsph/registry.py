@@ -212,8 +212,8 @@ def plan(config: dict) -> list[Job]:
                                                     for t in x.tables],
                         rule=rule, role="figure", block=block, outputs=outs,
                         inputs=[located[i][1] for i in ins], sources=src,
-                        log=f"results/logs/{f.name}.log",
-                        benchmark=f"results/benchmarks/{f.name}.tsv",
+                        log=f"results/logs/{rule}.log",
+                        benchmark=f"results/benchmarks/{rule}.tsv",
                         spec={"role": "figure", "function": f.function, "caption": f.caption,
                               "code": code}))
         for s in ch.summaries:
@@ -227,10 +227,13 @@ def plan(config: dict) -> list[Job]:
                     benchmark=f"results/benchmarks/{s.name}.tsv",
                     spec={"role": "summary", "function": s.function, "code": code}))
     jobs += _table_jobs(global_tables(), located, "global", "Summaries across chapters", "")
-    seen = {}
+    seen, files = {}, {}
     for j in jobs:
         if j.level is None and seen.setdefault(j.rule, j) is not j:
             raise ValueError(f"registry: two jobs named {j.rule!r} ({seen[j.rule].role} and {j.role})")
+        for f in (*j.outputs.values(), j.log, j.benchmark, j.stamp_file):
+            if files.setdefault(f, j) is not j:
+                raise ValueError(f"registry: {f} is written by both {files[f].rule} and {j.rule}")
     tables = [j.outputs["csv"] for j in jobs if j.role == "table"]
     results = [o for j in jobs if j.role in ("run", "level", "merge") for o in j.outputs.values()]
     for name, function, outs, ins, caption in (

@@ -328,9 +328,10 @@ def _job_times_block(results: Path) -> str:
             continue
         rel = tsv.relative_to(results / "benchmarks")
         rule = rel.parts[0] if len(rel.parts) > 1 else rel.stem
-        kind = ("figure" if rule.startswith(("fig", "work_precision_ch")) and len(rel.parts) == 1
-                and not (results / "ch2" / f"{rule}.nc").exists() and not _is_result(results, rule)
-                else "table" if rule.startswith("table_") else "job")
+        kind = ("figure" if rule.startswith(("fig", "figure_")) else
+                "table" if rule.startswith("table_") else
+                "summary" if rule in ("summary", "manifest") or rule.startswith("benchmark_") else
+                "experiment level" if len(rel.parts) > 1 else "experiment")
         rows.append((kind, rule, t))
     if not rows:
         return "(no benchmark files)\n"
@@ -340,9 +341,6 @@ def _job_times_block(results: Path) -> str:
         lines.append(f"| {kind} | {len(g)} | {g.s.sum():.1f} | {g.s.median():.2f} | {g.s.max():.1f} |")
     return "\n".join(lines) + "\n"
 
-
-def _is_result(results: Path, rule: str) -> bool:
-    return any((results / d / f"{rule}.nc").exists() for d in ("ch2", "ch3", "ch4"))
 
 
 def update_blocks(text: str, results) -> str:
