@@ -264,7 +264,7 @@ def test_fresh_clone_is_up_to_date(tmp_path):
 def test_report_contains_every_figure_and_table(quick_run):
     """`snakemake --report` of the quick run: every figure and table page is in it, and
     producing it ran no job."""
-    stamps = {p: p.stat().st_mtime_ns for p in quick_run.glob("results/stamps/**/*.json")}
+    stamps = {p: p.read_bytes() for p in quick_run.glob("results/stamps/**/*.json")}   # a job rewrites its stamp
     snakemake("--configfile", quick_run / "config/quick.yaml", "--report", quick_run / "report.html",
               cwd=quick_run, snakefile=quick_run / "Snakefile")
     html = (quick_run / "report.html").read_text()
@@ -275,7 +275,7 @@ def test_report_contains_every_figure_and_table(quick_run):
             for t in e.tables:
                 assert f"{t.name}.html" in html, t.name
     assert "Readings of the thesis" in html
-    assert {p: p.stat().st_mtime_ns for p in quick_run.glob("results/stamps/**/*.json")} == stamps
+    assert {p: p.read_bytes() for p in quick_run.glob("results/stamps/**/*.json")} == stamps
 
 
 def test_archive_is_current():
