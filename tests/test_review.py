@@ -165,7 +165,11 @@ def test_config_difference_named(tmp_path):
             ds = f.load()
         ds.attrs["config_json"] = f'{{"h_ratio": {h}, "deltas": [0.2]}}'
         ds.to_netcdf(root / "ch9" / "demo.nc")
+    # h_ratio is not a level coordinate: a different computation, not a disagreement ...
     v = verdicts(review.compare_results(a, b))
+    assert v[("demo", "error", "error")] == "not comparable (config differs: h_ratio)"
+    # ... unless the experiment is named (a full-size review must reproduce it)
+    v = verdicts(review.compare_results(a, b, experiments=["demo"]))
     assert v[("demo", "error", "error")] == "DIFFERS; config differs: h_ratio"
 
 

@@ -18,9 +18,12 @@ and the archive, or the archives of two commits), each holding
 It prints one table (experiment, series, quantity, max difference, tolerance,
 verdict; rows that were not compared are counted per experiment unless ``--all``
 is given), lists the files present on one side only, and exits with 1 when anything
-disagrees, 0 otherwise. A disagreeing experiment whose two runs had different
-configurations names the differing config keys in its verdict: the quick config
-agrees with the paper config only where it differs in the list of levels alone.
+disagrees, 0 otherwise. When the two runs' configurations differ in a key that is
+not a level coordinate of the result (``N``, ``delta``/``deltas`` are; ``h_ratio``,
+``seeds`` are not), they are different computations: such a series is reported as
+"not comparable" and names the keys, unless the experiment was named with
+``--experiments`` (a full-size review must reproduce it, so it then counts as a
+disagreement).
 
 Default tolerances
 ------------------
@@ -349,8 +352,14 @@ def compare_results(a, b, experiments=None, *, rtol_error: float = RTOL_ERROR,
                 ds_a, ds_b = open_result(fa[key]), open_result(fb[key])
                 rows = compare_errors(name, ds_a, ds_b, rtol=rtol_error, atol=atol_error)
                 note = _config_note(ds_a, ds_b)
+                # keys that are not level coordinates of the result (N, delta[s]) make the runs
+                # different computations: not comparable, unless the experiment was named
+                other = [k for k in (note or "").split(", ") if k
+                         and k not in ds_a.coords and k.removesuffix("s") not in ds_a.coords]
                 for r in rows:
-                    if r.failed and note:
+                    if r.failed and other and wanted is None:
+                        r.verdict = f"not comparable (config differs: {', '.join(other)})"
+                    elif r.failed and note:
                         r.verdict += f"; config differs: {note}"
                 review.rows += rows
             else:
