@@ -37,22 +37,10 @@ def sha256(path) -> str:
 def write_stamp(stamp_file, stamp: str, outputs) -> None:
     """Record ``stamp`` and the outputs' SHA-256 (atomically, after the outputs)."""
     body = {"stamp": stamp, "outputs": {o: sha256(o) for o in outputs}}
-    path = Path(stamp_file)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    from .io import temp_file
+    from .io import atomic_write
 
-    fd, tmp = temp_file(path)
-    with os.fdopen(fd, "w") as fh:
-        json.dump(body, fh, indent=1, sort_keys=True)
-        fh.write("\n")
-    os.chmod(tmp, 0o666 & ~_umask())
-    os.replace(tmp, path)
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+    with atomic_write(stamp_file) as tmp:
+        Path(tmp).write_text(json.dumps(body, indent=1, sort_keys=True) + "\n")
 
 
 def is_fresh(job) -> bool:

@@ -23,6 +23,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from contextlib import contextmanager
 from functools import lru_cache
 from pathlib import Path
 
@@ -213,11 +214,26 @@ def remove_stale_tmp(root, *, min_age_s: float = 600.0) -> list[Path]:
     return removed
 
 
-def temp_file(path):
-    """``(fd, name)`` of a new temporary file beside ``path``, named for its writer
-    (host and pid), so that :func:`remove_stale_tmp` knows when it is abandoned."""
+@contextmanager
+def atomic_write(path):
+    """Yield a temporary name beside ``path``; on success it becomes ``path`` (with the
+    user's umask), on any failure it is deleted, so a failed write leaves nothing.
+
+    The name carries the writer's host and pid, so :func:`remove_stale_tmp` knows when
+    a temporary file was abandoned by a killed process.
+    """
     path = Path(path)
-    return tempfile.mkstemp(prefix=f"{path.name}.{_host()}-{os.getpid()}.", suffix=".tmp", dir=path.parent)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f"{path.name}.{_host()}-{os.getpid()}.", suffix=".tmp",
+                               dir=path.parent)
+    os.close(fd)
+    try:
+        yield tmp
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
 
 
 def _host() -> str:
@@ -282,16 +298,8 @@ def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
         ds.attrs["code_hash"] = str(code_hash)
     encoding = {v: {"zlib": True, "complevel": 4} for v in ds.data_vars
                 if np.issubdtype(ds[v].dtype, np.number)}
-    fd, tmp = tempfile.mkstemp(prefix=f"{path.name}.{_host()}-{os.getpid()}.", suffix=".tmp",
-                               dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_write(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
     return path
 
 

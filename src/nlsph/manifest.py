@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import argparse
 import hashlib
-import os
 import sys
-import tempfile
 from collections.abc import Callable, Mapping
 from pathlib import Path
+
+from .io import atomic_write
 
 __all__ = ["COLUMNS", "PROVENANCE", "result_files", "manifest_rows", "write_manifest", "stale",
            "main"]
@@ -104,23 +104,13 @@ def write_manifest(results, output=None, rows=None) -> Path:
     rows : list of dict, optional
         :func:`manifest_rows` of ``results``, when already computed.
     """
-    from .io import _host, _umask
 
     rows = manifest_rows(results) if rows is None else rows
     output = Path(output) if output is not None else Path(results) / "MANIFEST.tsv"
     text = "\t".join(COLUMNS) + "\n" + "".join(
         "\t".join(row[c] for c in COLUMNS) + "\n" for row in rows)
-    output.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f"{output.name}.{_host()}-{os.getpid()}.", suffix=".tmp",
-                               dir=output.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, output)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_write(output) as tmp:
+        Path(tmp).write_text(text)
     return output
 
 

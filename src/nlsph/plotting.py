@@ -61,26 +61,14 @@ def save(fig, pdf_path, png_path=None) -> None:
     changes no number leaves the files byte-identical.  Each file is written to a
     temporary name and renamed, so a killed job leaves no truncated figure.
     """
-    import os
-
-    from .io import temp_file
+    from .io import atomic_write
 
     tidy_log_axes(fig)
     pdf_path = Path(pdf_path)
-    pdf_path.parent.mkdir(parents=True, exist_ok=True)
     targets = [(pdf_path, "pdf", {"metadata": {"CreationDate": None, "ModDate": None}})]
     if png_path is not None:
         targets.append((Path(png_path), "png", {"dpi": 150, "metadata": {"Software": None}}))
-    mask = os.umask(0)
-    os.umask(mask)
     for path, fmt, kw in targets:
-        fd, tmp = temp_file(path)
-        os.close(fd)
-        try:
+        with atomic_write(path) as tmp:
             fig.savefig(tmp, format=fmt, **kw)
-            os.chmod(tmp, 0o666 & ~mask)
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
     plt.close(fig)

@@ -82,15 +82,15 @@ def estimate(cfg: dict) -> dict:
 
 @lru_cache(maxsize=None)
 def source_coefficients(model: str, kernel_name: str, scheme: int, R: float,
-                        local: bool) -> np.ndarray:
-    """Packed source of one (model, kernel, scheme, R): shared by every N at that R."""
+                        local: bool, mu: float = sources.MU) -> np.ndarray:
+    """Packed source of one (model, kernel, scheme, R[, mu]): shared by every N at that R."""
     if local:
         return sources.coefficients([sources.local_source()])
     kernel = get_kernel(kernel_name)
     if model == "I":
         return sources.coefficients([sources.model1_source(kernel, R, scheme, +1),
                                      sources.model1_source(kernel, R, scheme, -1)])
-    return sources.coefficients([sources.model2_source(kernel, R, scheme)])
+    return sources.coefficients([sources.model2_source(kernel, R, scheme, mu)])
 
 
 BLOWUP = 1e6     # max|U^n| past BLOWUP * max(1, max|u0|) ends a run as unstable (|u| <= 1 exactly)

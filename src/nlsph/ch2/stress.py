@@ -13,14 +13,13 @@ T = 1) or turns non-finite; it stops at that step.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
 
 from . import sources
 from .kernels import get_kernel
 from .labels import PATHS
-from .runs import cfl_limit, n_steps
+from .runs import cfl_limit, n_steps, source_coefficients
 from .schemes import simulate
 
 GROWTH = 10.0                          # max|U^n| > GROWTH: unstable (exact max|u| = 1)
@@ -39,16 +38,6 @@ def horizon(name: str, h: float, delta: float = 0.2) -> float:
         return 1.0
     return PATHS[name](h)
 
-
-@lru_cache(maxsize=None)
-def _coef(model: str, kernel_name: str, scheme: int, R: float, local: bool, mu: float):
-    if local:
-        return sources.coefficients([sources.local_source()])
-    kernel = get_kernel(kernel_name)
-    if model == "I":
-        return sources.coefficients([sources.model1_source(kernel, R, scheme, +1),
-                                     sources.model1_source(kernel, R, scheme, -1)])
-    return sources.coefficients([sources.model2_source(kernel, R, scheme, mu)])
 
 
 def stress_run(model: str, scheme: int, N: int, R: float, c_dt: float, T: float, local: bool,
@@ -82,7 +71,7 @@ def stress_run(model: str, scheme: int, N: int, R: float, c_dt: float, T: float,
     steps = n_steps(h, c_dt, T)
     dt = T / steps
     x0 = h * (np.arange(N) + (0.0 if jitter is None else np.asarray(jitter, float)))
-    coef = _coef(model, KERNEL[model], int(scheme), float(R), bool(local), float(mu))
+    coef = source_coefficients(model, KERNEL[model], int(scheme), float(R), bool(local), float(mu))
     hist = np.full(steps + 1, np.nan) if history else NO_HISTORY
     x, u, _, unstable, done = simulate(x0, np.cos(x0), steps, dt, 1 if model == "I" else 2,
                                        int(scheme), float(R), kernel.code, float(mu), coef,
