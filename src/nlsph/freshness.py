@@ -34,9 +34,12 @@ def sha256(path) -> str:
     return h.hexdigest()
 
 
-def write_stamp(stamp_file, stamp: str, outputs) -> None:
-    """Record ``stamp`` and the outputs' SHA-256 (atomically, after the outputs)."""
+def write_stamp(stamp_file, stamp: str, outputs, timing: dict | None = None) -> None:
+    """Record ``stamp`` and the outputs' SHA-256 (atomically, after the outputs), and
+    the job's ``timing`` phases if given (informative: freshness never reads them)."""
     body = {"stamp": stamp, "outputs": {o: sha256(o) for o in outputs}}
+    if timing is not None:
+        body["timing"] = timing
     from .io import atomic_write
 
     with atomic_write(stamp_file) as tmp:

@@ -58,9 +58,43 @@ def git_state(repo: Path = _REPO) -> tuple[str, bool]:
         return "unknown", True
 
 
+def _dist_fingerprint() -> str:
+    """The installed distributions (their ``*.dist-info`` names carry the versions)."""
+    import hashlib
+
+    names = []
+    for entry in sys.path:
+        try:
+            names += [f"{entry}/{n}" for n in os.listdir(entry or ".") if n.endswith((".dist-info", ".egg-info"))]
+        except OSError:
+            continue
+    return hashlib.sha256("\n".join(sorted(names)).encode()).hexdigest()[:16]
+
+
 @lru_cache(maxsize=1)
 def _distributions() -> dict[str, list[str]]:
-    return _md.packages_distributions()
+    """``importlib.metadata.packages_distributions()``, cached on disk per environment.
+
+    Reading every distribution's RECORD costs about 0.3 s, which every job would pay
+    to write its provenance; the cache (``$NLSPH_CACHE_DIR``, default
+    ``.snakemake/nlsph-cache`` in the working directory) is keyed by the list of
+    installed distributions and versions, so installing or upgrading one recomputes it.
+    """
+    cache = Path(os.environ.get("NLSPH_CACHE_DIR", ".snakemake/nlsph-cache"))
+    path = cache / f"distributions-{_dist_fingerprint()}.json"
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        pass
+    dists = _md.packages_distributions()
+    try:
+        cache.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(dists, sort_keys=True))
+        os.replace(tmp, path)
+    except OSError:                      # a read-only working directory: no cache
+        pass
+    return dists
 
 
 def package_versions(modules=None) -> dict[str, str]:

@@ -12,7 +12,10 @@ The spec (built by :func:`nlsph.registry.plan`) names the role and what to call:
 Results are written atomically with provenance (:mod:`nlsph.io`); last, the job
 writes its stamp file (its stamp and the SHA-256 of each output), which is how a
 later parse knows the outputs are what this code and config produce
-(:mod:`nlsph.freshness`).
+(:mod:`nlsph.freshness`).  The stamp file also records where the job's time went
+(``timing``: ``startup_s`` from the process' start to the first line of work, i.e.
+interpreter, imports and the job's own module; ``inputs_s``; ``compute_s``;
+``write_s``), which is how the per-job overhead is measured (README, job times).
 """
 
 from __future__ import annotations
@@ -33,6 +36,33 @@ WRITERS = {"run": ["nlsph.io", "nlsph.health"], "level": ["nlsph.io", "nlsph.hea
            "summary": []}
 
 
+def _process_age() -> float:
+    """Seconds since this process started (Linux ``/proc``; 0 where unavailable)."""
+    import os
+
+    try:
+        with open("/proc/self/stat") as fh:
+            start_ticks = float(fh.read().rpartition(")")[2].split()[19])
+        with open("/proc/uptime") as fh:
+            uptime = float(fh.read().split()[0])
+        return max(0.0, uptime - start_ticks / os.sysconf("SC_CLK_TCK"))
+    except (OSError, ValueError, IndexError):
+        return 0.0
+
+
+class _Clock:
+    """Phases of a job: each :meth:`lap` books the time since the previous one."""
+
+    def __init__(self):
+        self.t = time.perf_counter()
+        self.phases = {"startup_s": _process_age()}
+
+    def lap(self, phase: str) -> None:
+        now = time.perf_counter()
+        self.phases[phase] = self.phases.get(phase, 0.0) + now - self.t
+        self.t = now
+
+
 def _datasets(paths):
     return [importlib.import_module("nlsph.io").open_result(p) for p in paths]
 
@@ -45,24 +75,30 @@ def resolve(function: str):
 
 def execute(spec: dict) -> None:
     """Run one job described by ``spec`` (see the module docstring)."""
+    clock = _Clock()
     role, outs = spec["role"], spec["outputs"]
     log = logging.getLogger("nlsph.jobs")
     log.info("job %s (%s) start", spec["rule"] + (f" [{spec['level']}]" if spec.get("level") else ""), role)
     if role in ("run", "level", "merge"):
         write_netcdf = importlib.import_module("nlsph.io").write_netcdf
+        health = importlib.import_module("nlsph.health")
         mod = importlib.import_module(spec["module"])
         cfg = spec["cfg"]
+        clock.lap("startup_s")
+        parts = _datasets(spec["inputs"]) if role == "merge" else None
+        clock.lap("inputs_s")
         t0 = time.perf_counter()
         if role == "run":
             ds = mod.run(cfg, *([list(spec["inputs"])] if spec["inputs"] else []))
         elif role == "level":
             ds = mod.run_level(cfg)
         else:
-            ds = mod.merge(cfg, _datasets(spec["inputs"]))
+            ds = mod.merge(cfg, parts)
         wall = time.perf_counter() - t0
         if role == "merge":                     # the experiment's time is that of its levels
-            wall = sum(float(p.attrs.get("wall_time_s", 0.0)) for p in _datasets(spec["inputs"]))
-        ds = importlib.import_module("nlsph.health").check_finite(ds)
+            wall = sum(float(p.attrs.get("wall_time_s", 0.0)) for p in parts)
+        ds = health.check_finite(ds)
+        clock.lap("compute_s")
         if ds.attrs.get("health_status", "ok") != "ok":
             log.warning("%s: %s", spec["rule"], ds.attrs["health_status"])
         ds.attrs["code_hash"] = spec["code"]
@@ -71,20 +107,37 @@ def execute(spec: dict) -> None:
         write_netcdf(ds, outs["nc"], experiment=name, cfg=cfg, wall_time=wall)
     elif role == "table":
         write_table = importlib.import_module("nlsph.rates").write_table
-        df = resolve(spec["function"])(*_datasets(spec["inputs"]))
+        write_html = importlib.import_module("nlsph.reporting").write_html
+        function = resolve(spec["function"])
+        clock.lap("startup_s")
+        inputs = _datasets(spec["inputs"])
+        clock.lap("inputs_s")
+        df = function(*inputs)
+        clock.lap("compute_s")
         write_table(df, outs["csv"], outs["md"], title=spec["title"])
-        importlib.import_module("nlsph.reporting").write_html(df, outs["html"], spec["title"])
+        write_html(df, outs["html"], spec["title"])
     elif role == "figure":
         plotting = importlib.import_module("nlsph.plotting")
         plotting.use_style()
-        fig = resolve(spec["function"])(*_datasets(spec["inputs"]))
-        plotting.save(fig, outs["pdf"], outs["png"])
+        function = resolve(spec["function"])
+        clock.lap("startup_s")
+        inputs = _datasets(spec["inputs"])
+        clock.lap("inputs_s")
+        fig = function(*inputs)
+        plotting.save(fig, outs["pdf"], outs["png"])     # drawing is the figure's work
+        clock.lap("compute_s")
     elif role == "summary":
-        resolve(spec["function"])(list(spec["inputs"]), outs["out"])
+        function = resolve(spec["function"])
+        clock.lap("startup_s")
+        function(list(spec["inputs"]), outs["out"])
+        clock.lap("compute_s")
     else:
         raise ValueError(f"unknown job role {role!r}")
-    write_stamp(spec["stamp_file"], spec["stamp"], list(outs.values()))
+    clock.lap("write_s")
+    timing = {k: round(v, 4) for k, v in clock.phases.items()}
+    write_stamp(spec["stamp_file"], spec["stamp"], list(outs.values()), timing=timing)
     log.info("wrote %s", ", ".join(outs.values()))
+    log.info("timing %s", " ".join(f"{k}={v:.3f}" for k, v in timing.items()))
 
 
 def main(argv=None) -> None:

@@ -14,6 +14,10 @@ properties:
       methods: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
       repeats: {type: integer, minimum: 3}
       baseline_max_unknowns: {type: integer, minimum: 0}
+      baseline_repeats:
+        type: integer
+        minimum: 1
+        description: timed repetitions of the sparse direct baseline (default repeats; one SuperLU solve costs seconds)
   dirichlet_2d_table:
     type: object
     additionalProperties: false

@@ -39,7 +39,8 @@ def fig3_symbol_map(ds):
     vmax = float(ds.abs_map.max())
     for ax, op in zip(axs, ds.map_op.values):
         m = ds.abs_map.sel(map_op=op).values
-        im = ax.pcolormesh(ds.xi1, ds.xi2, m.T, shading="nearest", vmin=0, vmax=vmax, cmap="viridis")
+        im = ax.pcolormesh(ds.xi1, ds.xi2, m.T, shading="nearest", vmin=0, vmax=vmax, cmap="viridis",
+                           rasterized=True)   # an image in the PDF: small and fast
         ax.set(aspect="equal", xlabel="$\\xi_1$", ylabel="$\\xi_2$",
                title=f"{OP_LABEL[str(op)]}, $\\delta$={ds.attrs['map_delta']}")
     fig.colorbar(im, ax=axs, label="$|\\lambda_\\delta(\\xi)|$")

@@ -73,7 +73,8 @@ def fig4_2d_maps(ds):
     for ax, m in zip(axs[0], meths):
         e = ds.error_map.sel({"method": m}).values.T
         v = np.nanmax(np.abs(e))
-        im = ax.pcolormesh(x, ds.map_x2.values, e, cmap="RdBu_r", vmin=-v, vmax=v, shading="nearest")
+        im = ax.pcolormesh(x, ds.map_x2.values, e, cmap="RdBu_r", vmin=-v, vmax=v, shading="nearest",
+                           rasterized=True)   # 5.7 MB and 11 s of vector quads otherwise
         ax.plot(np.cos(th), np.sin(th), "k", lw=0.6)
         s = ds.sel({"method": m, "delta": ds.attrs["map_delta"]})
         ax.plot(float(s.x1_max), float(s.x2_max), "k+", ms=9)

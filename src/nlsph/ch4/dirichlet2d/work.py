@@ -11,7 +11,8 @@ from .baseline import solve_direct
 from .solver import METHODS, Discretization
 
 
-def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_unknowns=25000):
+def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_unknowns=25000,
+                   baseline_repeats=None):
     """Error and wall time of assembly + solve per (method, delta) on h = delta/(2 h_ratio).
 
     Parameters
@@ -25,6 +26,8 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
         Timed repetitions (median and spread are reported).
     baseline_max_unknowns : int
         The sparse direct baseline runs only up to this size (its fill-in grows fast).
+    baseline_repeats : int, optional
+        Timed repetitions of the baseline (default ``repeats``); with one, its spread is NaN.
 
     Returns
     -------
@@ -50,7 +53,9 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
             row.update({k: D.info[k] for k in ("iterations", "assemble_s", "operator_apply_s",
                                                "precond_apply_s", "solve_s")})
             if D.idx.size <= baseline_max_unknowns:
-                tb, sb, (ub, _) = median_time(lambda: solve_direct(meth, d, N), repeats)
+                nb = repeats if baseline_repeats is None else baseline_repeats
+                tb, sb, (ub, _) = median_time(lambda: solve_direct(meth, d, N), nb)
+                sb = sb if nb > 1 else np.nan
                 row.update(baseline_time_s=tb, baseline_spread_s=sb,
                            baseline_difference=float(np.abs(u - ub).max()))
             rows.append(row)

@@ -25,7 +25,8 @@ def estimate(cfg: dict) -> dict:
 def run(cfg: dict):
     reps = int(cfg.get("repeats", 3))
     rows = work_precision(cfg["deltas"], h_ratio=cfg["h_ratio"], methods=cfg["methods"], repeats=reps,
-                          baseline_max_unknowns=int(cfg.get("baseline_max_unknowns", 25000)))
+                          baseline_max_unknowns=int(cfg.get("baseline_max_unknowns", 25000)),
+                          baseline_repeats=int(cfg.get("baseline_repeats", reps)))
     for r in rows:
         r["size"] = r["delta"]
         r["time_spread_s"] = r["spread_s"]
