@@ -6,10 +6,15 @@
 (chapter, experiment, series, thesis claim, expected order, observed order over all
 levels and over the finest three, window, verdict, wall time).
 
-The README quotes results only through generated blocks,
-``<!-- BEGIN generated:NAME -->`` ... ``<!-- END generated:NAME -->``, rewritten by
-``workflow/scripts/update_readme.py`` from the results (:func:`update_blocks`;
-the block names are in :func:`render_block`).
+The README quotes results only through generated text, rewritten by
+``workflow/scripts/update_readme.py`` from the results (:func:`update_blocks`):
+
+* blocks, ``<!-- BEGIN generated:NAME -->`` ... ``<!-- END generated:NAME -->``
+  (the block names are in :func:`render_block`);
+* inline values in the prose, ``<!--v EXPR -->2.03<!--/v-->``: the text between the
+  markers is replaced by ``str(eval(EXPR))`` in the namespace of
+  :class:`InlineValues` (``order``, ``orders``, ``nc``, ``csv``, ``f``, ``rng``, ...),
+  so a number quoted in a sentence is recomputed from the archive like a table.
 """
 
 from __future__ import annotations
@@ -343,19 +348,122 @@ def _job_times_block(results: Path) -> str:
 
 
 
-def update_blocks(text: str, results) -> str:
-    """Return ``text`` with every generated block rewritten from ``results``.
+INLINE_RE = re.compile(r"(<!--v (?P<expr>.+?) -->)(?P<body>[^<]*?)(<!--/v-->)")
 
-    Unmatched ``BEGIN``/``END`` markers are an error (``ValueError``), so a typo in
-    a marker cannot silently freeze a block.
+
+class InlineValues(dict):
+    """The names an inline ``<!--v EXPR -->`` expression may use (all read ``results``).
+
+    ``order(experiment, series, fit="all")``
+        the fitted order of the one summary row of ``experiment`` whose series label
+        contains every comma-separated ``key=value`` of ``series`` and none of its
+        ``key!=value`` (``fit`` is "all" or "finest3");
+    ``orders(experiments, series="", fit="all", spec=".2f")``
+        ``"lo–hi"`` over every matching row of the (space-separated) experiments (one
+        value if they agree to ``spec``);
+    ``seq(values, spec=".2f", sep=" → ")``
+        the finite values formatted and joined (successive observed orders, say);
+    ``nc(name)``
+        the result ``results/<chapter>/<name>.nc`` (or ``.../levels/...``), loaded;
+    ``csv(name)``
+        ``results/tables/<name>.csv`` as a DataFrame;
+    ``at(name, query, column="error", row=-1)``
+        one cell of that table: ``column`` of the ``row``-th row matching the pandas
+        ``query`` (the last level by default);
+    ``f(x, spec=".3g")``, ``rng(values, spec=".2f")``, ``np``
+        formatting helpers and NumPy.
+    """
+
+    def __init__(self, results):
+        super().__init__()
+        self.results = Path(results)
+        self._summary = None
+        self._nc = {}
+        self.update(order=self.order, orders=self.orders, nc=self.nc, csv=self.csv, at=self.at, f=_f_inline, seq=_seq,
+                    rng=_range, np=np, float=float, int=int, len=len, min=min, max=max, abs=abs)
+
+    @property
+    def summary(self) -> pd.DataFrame:
+        if self._summary is None:
+            self._summary = _load_summary(self.results)
+        return self._summary
+
+    def rows(self, experiment: str, series: str = "") -> pd.DataFrame:
+        df = self.summary[self.summary["experiment"].isin(experiment.split())]
+        for part in filter(None, (p.strip() for p in series.split(","))):
+            negate = "!=" in part
+            want = part.replace("!=", "=")
+            df = df[df["series"].map(lambda s, w=want: w in [q.strip() for q in str(s).split(",")]) != negate]
+        if df.empty:
+            raise ValueError(f"no summary row of {experiment!r} matches {series!r}")
+        return df
+
+    def order(self, experiment: str, series: str = "", fit: str = "all") -> float:
+        df = self.rows(experiment, series)
+        if len(df) != 1:
+            raise ValueError(f"{len(df)} summary rows of {experiment!r} match {series!r} "
+                             f"({list(df['series'])}); name one")
+        return float(df[f"order_{fit}"].iloc[0])
+
+    def orders(self, experiment: str, series: str = "", fit: str = "all", spec: str = ".2f") -> str:
+        return _range(self.rows(experiment, series)[f"order_{fit}"], spec)
+
+    def nc(self, name: str):
+        if name not in self._nc:
+            hits = [p for p in self.results.glob(f"*/**/{name}.nc") if p.parts[len(self.results.parts)] not in _SKIP_DIRS]
+            if len(hits) != 1:
+                raise ValueError(f"result {name!r}: {len(hits)} files match under {self.results}")
+            from .io import open_result
+
+            self._nc[name] = open_result(hits[0])
+        return self._nc[name]
+
+    def csv(self, name: str) -> pd.DataFrame:
+        return pd.read_csv(self.results / "tables" / f"{name}.csv")
+
+    def at(self, name: str, query: str, column: str = "error", row: int = -1) -> float:
+        df = self.csv(name).query(query)
+        if df.empty:
+            raise ValueError(f"no row of tables/{name}.csv matches {query!r}")
+        return float(df[column].iloc[row])
+
+
+def _f_inline(x, spec: str = ".3g") -> str:
+    return format(float(x), spec)
+
+
+def _seq(values, spec: str = ".2f", sep: str = " → ") -> str:
+    return sep.join(format(float(v), spec) for v in np.asarray(values, float).ravel() if np.isfinite(v))
+
+
+def render_inline(expr: str, values: InlineValues) -> str:
+    """``str(eval(expr))`` in ``values``; any failure is a ValueError naming ``expr``."""
+    try:
+        out = eval(expr, {"__builtins__": {}}, values)  # noqa: S307 (the README's own expressions)
+    except Exception as exc:  # noqa: BLE001 -- reported with the expression
+        raise ValueError(f"inline value <!--v {expr} -->: {type(exc).__name__}: {exc}") from exc
+    return str(out)
+
+
+def update_blocks(text: str, results) -> str:
+    """Return ``text`` with every generated block and inline value rewritten from ``results``.
+
+    Unmatched ``BEGIN``/``END`` (or ``<!--v``/``<!--/v-->``) markers are an error
+    (``ValueError``), so a typo in a marker cannot silently freeze a number.
     """
     begins = re.findall(r"<!-- BEGIN generated:([\w.-]+) -->", text)
     ends = re.findall(r"<!-- END generated:([\w.-]+) -->", text)
     found = [m["name"] for m in BLOCK_RE.finditer(text)]
     if sorted(begins) != sorted(found) or sorted(ends) != sorted(found):
         raise ValueError(f"unmatched generated-block markers: BEGIN {begins}, END {ends}")
-    return BLOCK_RE.sub(lambda m: m.group(1) + render_block(m["name"], results) + m.group(4),
-                        text)
+    n_open, n_close = text.count("<!--v "), text.count("<!--/v-->")
+    n_inline = len(INLINE_RE.findall(text))
+    if not n_open == n_close == n_inline:
+        raise ValueError(f"unmatched inline-value markers: {n_open} '<!--v ', {n_close} '<!--/v-->', "
+                         f"{n_inline} well-formed pairs")
+    text = BLOCK_RE.sub(lambda m: m.group(1) + render_block(m["name"], results) + m.group(4), text)
+    values = InlineValues(results)
+    return INLINE_RE.sub(lambda m: m.group(1) + render_inline(m["expr"], values) + m.group(4), text)
 
 
 def main(argv=None) -> int:
