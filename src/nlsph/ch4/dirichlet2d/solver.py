@@ -1,5 +1,7 @@
 """Discrete nonlocal Dirichlet problems on Ω = [-2, 2]^2 \\ U (periodic square, unit hole).
 
+(``box`` > 4 enlarges the square and dilates the grid about the hole; the default is 4.)
+
 Three ways to close the nonlocal operator at the hole (§4.2, §4.2.1):
 
 ``proposed``  eq. (4.10): a(x) u(x) - int_Ω u(y) (w - b(x) chi_I(x)(y)) dy, with
@@ -41,10 +43,16 @@ BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), notes item 21
 L_BOX = 4.0
 
 
-def grid(N):
-    """Nodes x_i = -2 + i h, h = 4/N, of the periodic square (arrays (N, N), indexing 'ij')."""
-    h = L_BOX / N
-    x = -2.0 + h * np.arange(N)
+def grid(N, box=L_BOX):
+    """Nodes x_i = -box/2 + i h, h = box/N, of the periodic square (arrays (N, N), indexing 'ij').
+
+    The default box = 4 gives x_i = -2 + i h, h = 4/N.  A larger box dilates the grid
+    about the centre of the hole (used by ``stress_boundary`` to put a ring of nodes
+    at a chosen distance from the circle); the manufactured solution vanishes for
+    |x| >= 2, so it stays a periodic solution for any box >= 4.
+    """
+    h = box / N
+    x = -0.5 * box + h * np.arange(N)
     X1, X2 = np.meshgrid(x, x, indexing="ij")
     return X1, X2, h
 
@@ -74,6 +82,7 @@ class Discretization:
     q: int = 6
     degree: int = 3
     info: dict = field(default_factory=dict)
+    box: float = L_BOX
 
     def __post_init__(self):
         if self.method not in METHODS:
@@ -81,7 +90,7 @@ class Discretization:
         t0 = time.perf_counter()
         self._stats = {"matvec_s": 0.0, "matvecs": 0, "precond_apply_s": 0.0}
         d, N = self.delta, self.N
-        X1, X2, h = grid(N)
+        X1, X2, h = grid(N, self.box)
         self.h = h
         self.w = geo.kernel_value(d)
         R2 = X1**2 + X2**2
