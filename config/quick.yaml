@@ -104,6 +104,10 @@ ch4_1d:
     deltas: [0.1]
     m: 8
     eps: [0.5, 1.0e-3, 1.0e-6]
+    methods_2d: [proposed, morris, morris_capped]
+    delta_2d: 0.4
+    h_ratio_2d: 4        # N = 40, about 1300 unknowns
+    eps_2d: [1.0e-1, 1.0e-3, 1.0e-6]
   work_precision_ch4_1d:
     deltas: [0.1, 0.05, 0.025]
     methods: [proposed, constant, morris, morris_capped]

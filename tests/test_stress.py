@@ -136,3 +136,90 @@ def test_stress_boundary_morris_conditioning_grows_like_inverse_distance():
     assert ratio["proposed"] == pytest.approx(1.0, rel=0.05)
     assert ratio["morris_capped"] == pytest.approx(1.0, rel=0.05)
     assert np.all(np.isfinite(ds.error.values)) and np.all(ds.error.values < 0.2)
+
+
+# --- stress_boundary in 2D: a ring of grid nodes at eps h from the hole (dirichlet2d, box > 4)
+def test_dirichlet2d_default_grid_is_the_old_one_bit_for_bit():
+    """The box parameter leaves the default grid, hence every dirichlet_2d number, unchanged."""
+    from nlsph.ch4.dirichlet2d.solver import Discretization, grid
+    for N in (40, 60, 80):
+        X1, X2, h = grid(N)
+        old = -2.0 + (4.0 / N) * np.arange(N)            # the formula before the box parameter
+        assert h == 4.0 / N
+        assert np.array_equal(X1[:, 0], old) and np.array_equal(X2[0], old)
+    D = Discretization("morris", 0.4, 40)
+    assert D.box == 4.0 and D.h == 0.1
+    assert np.array_equal(D.x[:, 0], np.meshgrid(old := -2.0 + 0.1 * np.arange(40), old,
+                                                 indexing="ij")[0].ravel()[D.idx])
+
+
+def test_stress_boundary_ring_is_the_closest_node_set_at_eps_h():
+    from nlsph.ch4.dirichlet2d.solver import Discretization
+    from nlsph.ch4.experiments import stress_boundary as sb
+    assert sb.ring(60, 0.1) == (225, pytest.approx(15 - np.sqrt(221)))   # 15^2 = 9^2 + 12^2: 12 nodes
+    assert sb.ring(80, 0.1)[0] == 386           # 400, 397, 394 = 13^2 + 15^2 are < 0.12 apart; 386 - 377: 0.23
+    with pytest.raises(ValueError, match="no lattice ring"):
+        sb.ring(60, 1.0)
+    for eps in (1e-1, 1e-6):
+        D = Discretization("proposed", 0.2, 60, box=60 / (15 - eps))
+        dist = (D.r - 1.0) / D.h
+        assert D.box >= 4.0
+        assert dist.min() == pytest.approx(eps, rel=1e-6)
+        assert np.sum(dist < eps * (1 + 1e-6)) == 12
+        assert np.sort(dist)[12] > eps + 0.03                           # next ring: 226 = 15^2 + 1
+
+
+def test_stress_boundary_2d_morris_grows_like_inverse_distance_proposed_and_cap_flat():
+    from nlsph.ch4.experiments import stress_boundary as sb
+    n_ring, _ = sb.ring(30, 1e-2)              # delta/h = 3, 731 unknowns, ring 53 = 7^2 + 2^2 (8 nodes)
+    r = {(m, e): sb.case_2d(m, 0.4, 30, n_ring, e) for m in ("proposed", "morris", "morris_capped")
+         for e in (1e-2, 1e-5)}
+    ratio = {m: r[m, 1e-5]["condition_2d"] / r[m, 1e-2]["condition_2d"] for m in ("proposed", "morris", "morris_capped")}
+    assert 500 < ratio["morris"] < 2000                      # A ~ 1/d on the ring's rows, as in 1D
+    assert ratio["proposed"] == pytest.approx(1.0, rel=0.05)   # no distance in the normalisation
+    assert ratio["morris_capped"] == pytest.approx(1.0, rel=0.05)
+    for m in ("proposed", "morris", "morris_capped"):
+        a, b = r[m, 1e-2], r[m, 1e-5]
+        assert b["distance_2d"] == pytest.approx(1e-5, rel=1e-6) and b["n_closest_2d"] == 8
+        assert b["inverse_norm_2d"] == pytest.approx(a["inverse_norm_2d"], rel=0.1)   # the damage is in ||A||
+        assert abs(b["iterations_2d"] - a["iterations_2d"]) <= 2                      # the Jacobi sweeps absorb it
+        assert b["error_2d"] == pytest.approx(a["error_2d"], rel=0.05) and b["solver_difference_2d"] < 1e-8
+
+
+def test_stress_boundary_2d_keys_all_or_none():
+    from nlsph.ch4.experiments import stress_boundary as sb
+    cfg = {"methods": ["proposed"], "deltas": [0.1], "m": 8, "eps": [0.5, 1e-3],
+           "methods_2d": ["proposed"], "delta_2d": 0.4, "h_ratio_2d": 4, "eps_2d": [1e-1, 1e-3]}
+    sb.check("stress_boundary", cfg)
+    with pytest.raises(ValueError, match="all or none"):
+        sb.check("stress_boundary", {k: v for k, v in cfg.items() if k != "h_ratio_2d"})
+    with pytest.raises(ValueError, match="not an even integer"):
+        sb.check("stress_boundary", {**cfg, "delta_2d": 0.3})
+
+
+@pytest.mark.slow
+def test_stress_boundary_2d_condition_estimate_is_the_exact_inf_norm():
+    """onenormest on the SuperLU factors against the dense inverse (1283 unknowns)."""
+    from nlsph.ch4.dirichlet2d.baseline import sparse_matrix
+    from nlsph.ch4.dirichlet2d.solver import Discretization
+    from nlsph.ch4.experiments import stress_boundary as sb
+    import scipy.sparse.linalg as spla
+    n_ring, _ = sb.ring(40, 0.1)
+    for m, e in (("proposed", 1e-1), ("morris", 1e-4)):
+        A = sparse_matrix(Discretization(m, 0.4, 40, box=40 / (np.sqrt(n_ring) - e))).tocsc()
+        est = sb._inverse_norm_inf(spla.splu(A, permc_spec="MMD_AT_PLUS_A"), A.shape[0])
+        exact = np.abs(np.linalg.inv(A.toarray())).sum(axis=1).max()
+        assert exact / 3 <= est <= exact * (1 + 1e-12)              # a lower bound, within Higham's factor
+        assert est == pytest.approx(exact, rel=1e-6)                # and exact on these matrices (measured)
+
+
+@pytest.mark.slow
+def test_stress_boundary_quick_config_2d_verdicts(quick_config):
+    from nlsph.ch4.experiments import stress_boundary as sb
+    ds = sb.run(quick_config["ch4_1d"]["stress_boundary"])
+    v = dict(zip(ds.case.values, ds.verdict.values))
+    assert v["2D morris, delta=0.4, N=40"].startswith("unstable at eps = 1e-06")   # 5.8e4 at 1e-3
+    assert v["2D proposed, delta=0.4, N=40"].startswith("stable")
+    assert v["2D morris_capped, delta=0.4, N=40"].startswith("stable")
+    for name, var in ds.variables.items():
+        assert var.attrs.get("long_name") and var.attrs.get("units"), name

@@ -87,6 +87,29 @@ properties:
       m: {type: integer, minimum: 4, description: "delta / h"}
       eps: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0, maximum: 0.5},
             description: "distance of the end nodes from the boundary in units of h (first: reference)"}
+      # 2D (all four or none): the hole of §4.2.1, dirichlet2d.Discretization
+      methods_2d:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [proposed, morris, constant, morris_capped, morris_radial]}
+        description: "2D boundary treatments (dirichlet2d.solver.METHODS)"
+      delta_2d: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "2D horizon delta"}
+      h_ratio_2d:
+        type: integer
+        minimum: 3
+        description: "2D delta/h; N = 4 h_ratio_2d/delta_2d must be an even integer (check()); at 2 the near-hole moment fit breaks down"
+      eps_2d:
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 0.25}
+        description: "distance of a ring of grid nodes from the hole in units of h (first: reference; check(): a lattice ring with a gap > max + 0.02 below it)"
+    dependentRequired:
+      methods_2d: [delta_2d, h_ratio_2d, eps_2d]
+      delta_2d: [methods_2d, h_ratio_2d, eps_2d]
+      h_ratio_2d: [methods_2d, delta_2d, eps_2d]
+      eps_2d: [methods_2d, delta_2d, h_ratio_2d]
   dirichlet_particles_1d:
     type: object
     additionalProperties: false
