@@ -45,7 +45,9 @@ CHAPTERS = [
                                      inputs=STRESS)),
                        figures=(Figure("fig_stress_boundary", "nlsph.stress_figures:stress_boundary",
                                        "Section 4.1: condition number, ||M^-1|| and error against the end-node "
-                                       "distance from the wall; Morris (no cap) ill-conditioned like 1/distance."),)),
+                                       "distance from the wall; Morris (no cap) ill-conditioned like 1/distance. "
+                                       "Bottom row, §4.2.1 hole in 2D: condition estimate, GMRES iterations and "
+                                       "error against the distance of a ring of nodes from the circle."),)),
         Experiment("work_precision_ch4_1d",
                    figures=(Figure("work_precision_ch4_1d", "nlsph.workprecision_figures:work_precision",
                                    "Work-precision (1D Dirichlet methods): error against the median wall time of the "
