@@ -105,7 +105,7 @@ ch4_1d:
     deltas: [0.1, 0.05]
     m: 8
     eps: [0.5, 1.0e-1, 1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
-    methods_2d: [proposed, constant, morris, morris_capped]   # 2D: a ring of nodes at eps h from the hole
+    methods_2d: [proposed, morris, morris_capped]   # 2D: a ring of nodes at eps h from the hole (constant: flat, 562-574, notes)
     delta_2d: 0.2
     h_ratio_2d: 3        # N = 60, 2903 unknowns
     eps_2d: [1.0e-1, 1.0e-2, 1.0e-4, 1.0e-6]
