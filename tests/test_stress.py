@@ -223,3 +223,27 @@ def test_stress_boundary_quick_config_2d_verdicts(quick_config):
     assert v["2D morris_capped, delta=0.4, N=40"].startswith("stable")
     for name, var in ds.variables.items():
         assert var.attrs.get("long_name") and var.attrs.get("units"), name
+
+
+@pytest.mark.slow
+def test_stress_boundary_figure_with_and_without_2d_row():
+    """Old 1D-only results still draw (one row); with the *_2d arrays a second row, colours by method.
+    (~1.1 s of CPU for the two figures, several s of wall on a loaded machine: slow tier.)"""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from nlsph.stress_figures import stress_boundary as fig_fn
+    eps, eps2 = [0.5, 1e-3], [1e-1, 1e-4]
+    one = np.ones((2, 1, 2))
+    ds = xr.Dataset({k: (("method", "delta", "eps"), one) for k in ("condition", "inverse_norm", "matrix_norm", "error")},
+                    coords={"method": ["proposed", "morris"], "delta": [0.1], "eps": eps})
+    assert fig_fn(ds).axes.__len__() == 3
+    two = ds.assign({k: (("method_2d", "eps_2d"), np.ones((2, 2))) for k in
+                     ("condition_2d", "iterations_2d", "iterations_bare_2d", "error_2d")}).assign_coords(
+        method_2d=["morris_capped", "morris"], eps_2d=eps2)
+    fig = fig_fn(two)
+    assert len(fig.axes) == 6
+    colour = {ln.get_label(): ln.get_color() for ax in fig.axes for ln in ax.get_lines() if not ln.get_label().startswith("_")}
+    assert colour["morris"] == fig.axes[0].get_lines()[1].get_color() == fig.axes[3].get_lines()[1].get_color()
+    plt.close("all")

@@ -116,27 +116,29 @@ def stress_boundary(ds):
     nodes near the hole): condition estimate, GMRES iterations (with and without the Jacobi
     sweeps of the preconditioner) and error."""
     two_d = "condition_2d" in ds
+    names = [str(m) for m in ds.method.values]
+    names += [str(m) for m in (ds.method_2d.values if two_d else []) if str(m) not in names]
+    style = {m: {"marker": MARK[k % len(MARK)], "color": f"C{k}"} for k, m in enumerate(names)}   # same in both rows
     fig, axes = plt.subplots(1 + two_d, 3, figsize=(12, 3.8 * (1 + two_d)), squeeze=False)
     d = ds.delta.values[0]
     top = axes[0]
-    for k, m in enumerate(ds.method.values):
+    for m in ds.method.values:
         s = ds.sel({"method": m, "delta": d})
-        top[0].loglog(ds.eps, s.condition, marker=MARK[k], label=str(m))
-        top[1].semilogx(ds.eps, s.inverse_norm, marker=MARK[k], label=str(m))   # spans < 1 decade
-        top[2].loglog(ds.eps, s.error, marker=MARK[k], label=str(m))
+        top[0].loglog(ds.eps, s.condition, label=str(m), **style[str(m)])
+        top[1].semilogx(ds.eps, s.inverse_norm, label=str(m), **style[str(m)])   # spans < 1 decade
+        top[2].loglog(ds.eps, s.error, label=str(m), **style[str(m)])
     top[0].axhline(float(ds.attrs.get("cond_limit", 1e6)), color="r", lw=0.6, ls=":")
     top[0].set(xlabel=r"distance / h", ylabel="condition number (2-norm)", title=rf"1D, $\delta = {d:g}$")
     top[1].set(xlabel=r"distance / h", ylabel=r"$\|M^{-1}\|_\infty$")
     top[2].set(xlabel=r"distance / h", ylabel="max error against u")
     if two_d:
         bot = axes[1]
-        for k, m in enumerate(ds.method_2d.values):
-            s = ds.sel(method_2d=m)
-            bot[0].loglog(ds.eps_2d, s.condition_2d, marker=MARK[k], label=str(m))
-            line, = bot[1].semilogx(ds.eps_2d, s.iterations_2d, marker=MARK[k], label=str(m))
-            bot[1].semilogx(ds.eps_2d, s.iterations_bare_2d, "--", marker=MARK[k], color=line.get_color(),
-                            alpha=0.6)
-            bot[2].loglog(ds.eps_2d, s.error_2d, marker=MARK[k], label=str(m))
+        for m in ds.method_2d.values:
+            s, st = ds.sel(method_2d=m), style[str(m)]
+            bot[0].loglog(ds.eps_2d, s.condition_2d, label=str(m), **st)
+            bot[1].semilogx(ds.eps_2d, s.iterations_2d, label=str(m), **st)
+            bot[1].semilogx(ds.eps_2d, s.iterations_bare_2d, "--", alpha=0.6, **st)
+            bot[2].loglog(ds.eps_2d, s.error_2d, label=str(m), **st)
         bot[0].axhline(float(ds.attrs.get("cond_limit", 1e6)), color="r", lw=0.6, ls=":")
         bot[0].set(xlabel="distance of the ring / h", ylabel=r"$\|A\|_\infty \|A^{-1}\|_\infty$ (estimate)",
                    title=rf"2D hole, $\delta = {ds.attrs.get('delta_2d', float('nan')):g}$, "
