@@ -82,16 +82,30 @@ def _source(cosx, sinx, t, coef, side, out):
         for k in range(coef.shape[1]):
             for m in range(3):
                 C[s, k] += coef[s, k, m] * et[m]
-    for j in range(out.size):
-        s = side[j]
-        z = complex(cosx[j], sinx[j])
-        zk = 1.0 + 0.0j
-        acc = C[s, K].real
-        for k in range(1, K + 1):
-            zk *= z
-            # real f: the k and -k terms are conjugate-symmetric up to rounding
-            acc += (C[s, K + k] * zk).real + (C[s, K - k] * zk.conjugate()).real
-        out[j] = acc
+    # Real arithmetic, k outer and particles inner so that the particle loop vectorises.
+    # The operations are those of the complex form, in the same order (bit-identical):
+    # zk *= z is (zr zr' - zi zi', zr zi' + zi zr'); Re(C zk) = C.re zk.re - C.im zk.im;
+    # Re(C' conj(zk)) = C'.re zk.re - C'.im (-zk.im); acc += Re(C zk) + Re(C' conj(zk)).
+    n = out.size
+    s1 = coef.shape[0] - 1                # Model II and local sources: side 0 only
+    zr = np.ones(n)
+    zi = np.zeros(n)
+    for j in range(n):
+        out[j] = C[0, K].real if side[j] == 0 else C[s1, K].real
+    for k in range(1, K + 1):
+        ar0, ai0, ar1, ai1 = C[0, K + k].real, C[0, K + k].imag, C[s1, K + k].real, C[s1, K + k].imag
+        br0, bi0, br1, bi1 = C[0, K - k].real, C[0, K - k].imag, C[s1, K - k].real, C[s1, K - k].imag
+        for j in range(n):
+            c, d = cosx[j], sinx[j]
+            a, b = zr[j], zi[j]
+            pr = a * c - b * d
+            pi = a * d + b * c
+            zr[j] = pr
+            zi[j] = pi
+            first = side[j] == 0
+            ar, ai = (ar0, ai0) if first else (ar1, ai1)
+            br, bi = (br0, bi0) if first else (br1, bi1)
+            out[j] += (ar * pr - ai * pi) + (br * pr - bi * (-pi))
 
 
 @numba.njit(cache=True, inline="always")
