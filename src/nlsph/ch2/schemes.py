@@ -244,7 +244,7 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     return count
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")    # no ZeroDivisionError branch: loops vectorise
 def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
              bound=1e300, history=np.empty(0)):
     """Run n_steps of forward Euler from U^0 = u0 at x0.
@@ -333,6 +333,8 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
         if model == 1:
             count += _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un)
         else:
+        # everything else per particle in a second loop without calls, which vectorises
+        for j in range(n):
             count += _model2_update(xe, ue, hce, hse, cx, R, mu, scheme, dt, f, un, fields)
         umax = 0.0
         blown = False
