@@ -158,40 +158,84 @@ def model2_weights(xe, m, s, R, W):
         k += 1
 
 
-@numba.njit(cache=True, fastmath=True)
+@numba.njit(cache=True)
+def _window(xe, m, n, xj, R, lo, hi):
+    """Move the neighbour window of particle m (entry m of xe) on from the previous one.
+
+    lo: smallest index with xj - xe[lo] <= R, hi: largest with -(xj - xe[hi]) <= R,
+    each at most n - 1 entries from m (the cap k < n - 1 of ``model1_weights``).  The
+    particles are ordered, so both only move up from particle to particle."""
+    lo = max(lo, m - (n - 1))
+    while lo < m and not xj - xe[lo] <= R:
+        lo += 1
+    while lo > m - (n - 1) and xj - xe[lo - 1] <= R:
+        lo -= 1
+    hi = max(hi, m)
+    while hi < m + (n - 1) and -(xj - xe[hi + 1]) <= R:
+        hi += 1
+    return lo, hi
+
+
+@numba.njit(cache=True, fastmath=True, error_model="numpy")
+def _model1_inner(xe, ue, be, che, lo, hi, s, xj, uj, bj, chj, R, code, scheme):
+    # sum over the neighbours i in [lo, hi) but the farthest: W = (P(d) - P(d_prev)) / d with
+    # d_prev the distance of the next closer one, i + s (P(0) = 0).  Countable, unit stride
+    # and a pure reduction, so it vectorises (fastmath reassociates the sum).
+    # unsigned indices: no wrap-around test for negative ones, which would turn the loads into gathers
+    acc = 0.0
+    for k in range(lo, hi):
+        i, ip = np.uint64(k), np.uint64(k + s)
+        d = s * (xj - xe[i])
+        Wk = (moment_cdf(d, R, code) - moment_cdf(s * (xj - xe[ip]), R, code)) / d
+        if scheme == 1:
+            acc += (chj * uj - che[i] * ue[i]) * Wk
+        else:
+            acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * Wk
+    return acc
+
+
+@numba.njit(cache=True, fastmath=True, error_model="numpy")
 def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     """One step of (2.10) (scheme 1) or (2.12) (scheme 2); returns interactions used.
 
     xe, ue, be, che: positions (unwrapped), u, b = sin x and c_hat over three periods
     (entry n + j is particle j); cx: cos x at the particles.  The weights W^L_{k,j} of
-    ``model1_weights`` are formed and used in the same pass (same operations in the
-    same order, so the result is bit-identical to weights-then-update)."""
+    ``model1_weights`` are formed where they are used: the neighbours are the index
+    window found by ``_window``, L = max(#{d_k <= R}, 1), W_k d_k = P(d_k) - P(d_{k-1})
+    for k < L and 1 - P(d_{L-1}) for k = L (the same operations as ``model1_weights``;
+    only the order of the sum differs)."""
     n = cx.size
     count = 0
+    lo, hi = n, n
     for j in range(n):
         m = n + j
         s = 1 if side[j] == 0 else -1          # side 0: c_hat > 0, upwind neighbours on the left
         uj, bj, chj, xj = ue[m], be[m], che[m], xe[m]
-        acc = 0.0
-        prev = 0.0
-        d = s * (xj - xe[m - s])
-        k = 1
-        while True:
-            dn = s * (xj - xe[m - s * (k + 1)]) if k < n - 1 else np.inf
-            last = not (d <= R and dn <= R)
-            P = 1.0 if last else moment_cdf(d, R, code)
-            Wk = (P - prev) / d
-            i = m - s * k
+        lo, hi = _window(xe, m, n, xj, R, lo, hi)
+        L = max(m - lo if s == 1 else hi - m, 1)
+        a, b = (m - L + 1, m) if s == 1 else (m + 1, m + L)
+        # the constants select one specialised (vectorised) loop each
+        if b <= a:
+            acc = 0.0
+        elif code == 0:
             if scheme == 1:
-                acc += (chj * uj - che[i] * ue[i]) * Wk
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 0, 1)
             else:
-                acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * Wk
-            if last:
-                break
-            prev = P
-            d = dn
-            k += 1
-        count += k
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 0, 2)
+        else:
+            if scheme == 1:
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 1, 1)
+            else:
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 1, 2)
+        i = m - s * L                          # the farthest: P(d_L) := P(R) = 1
+        d = s * (xj - xe[i])
+        Pp = moment_cdf(s * (xj - xe[i + s]), R, code) if L > 1 else 0.0      # P(d_0) = 0
+        Wk = (1.0 - Pp) / d
+        if scheme == 1:
+            acc += (chj * uj - che[i] * ue[i]) * Wk
+        else:
+            acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * Wk
+        count += L
         acc *= s
         if scheme == 1:
             acc += cx[j] * uj                  # b'(x_j) u_j  (cx holds b')
@@ -289,6 +333,8 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
         eb = math.exp(b1 * t)
         for j in range(n):
             x[j] = 2.0 * math.atan2(s0[j] * eb, h0[j])       # positions(), inlined
+        # everything else per particle in a second loop without calls, which vectorises
+        for j in range(n):
             # half angle of x = 2 atan2(s0 e^{b1 t}, h0) without trigonometry
             hs, hc = s0[j] * eb, h0[j]
             rinv = 1.0 / math.sqrt(hs * hs + hc * hc)
@@ -333,8 +379,6 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
         if model == 1:
             count += _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un)
         else:
-        # everything else per particle in a second loop without calls, which vectorises
-        for j in range(n):
             count += _model2_update(xe, ue, hce, hse, cx, R, mu, scheme, dt, f, un, fields)
         umax = 0.0
         blown = False
