@@ -243,7 +243,70 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     return count
 
 
-@numba.njit(cache=True, fastmath=True)
+@numba.njit(cache=True, inline="always")
+def _model2_term(xi, Fi, Fp, ui, chi, shi, s, xj, uj, cj, sj, c0, c2, b1):
+    # terms of A, B, D, N of a neighbour at xi (not the farthest) on side s: W = s (Fi - Fp)
+    # with Fi = F(d) and Fp = F(d_prev) of the next closer neighbour (F(0) = 0).
+    # Scalars only: an inlined function taking arrays costs two atomic reference counts per use.
+    dx = xi - xj
+    Wk = s * (Fi - Fp)
+    sm = sj * chi + cj * shi          # sin of the midpoint
+    bm = b1 * sm
+    chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
+    return chm * (uj + ui) * Wk, bm * Wk, (ui - uj) / dx * Wk, dx * Wk
+
+
+TAIL = 8      # vector width x interleave of the loops below (AVX2/AVX-512: 4 doubles x 2)
+
+
+@numba.njit(cache=True, fastmath=True, error_model="numpy")
+def _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1):
+    # Sums A, B, D, N over the neighbours of both sides but the farthest of each, and
+    # F(d_{K-1}) of the farthest inner neighbour of each side.  F(d) is formed once per
+    # neighbour, at Fb[k - off] for k in [m - Kl + 1, m + Kr) (F(0) = 0 at k = m); then
+    # W = s (F(d) - F(d_prev)) with d_prev the distance of the next closer one, k - s.
+    # Countable, unit stride (unsigned indices: no wrap-around test, which would turn
+    # vector loads into gathers) and pure reductions, so the loops vectorise (fastmath
+    # reassociates the sums).  A rest of r = (hi - lo) % TAIL >= 5 neighbours is summed
+    # as a fixed block of TAIL that overlaps the main loop, the overlap masked to zero,
+    # instead of a scalar remainder loop.
+    off = m - Kl + 1
+    for k in range(off, m + Kr):
+        Fb[np.uint64(k - off)] = antisym_cdf(abs(xe[np.uint64(k)] - xj), R)
+    Fb[m - off] = 0.0
+    A = 0.0
+    B = 0.0
+    D = 0.0
+    Nj = 0.0
+    for s in (1, -1):
+        lo, hi = (m + 1, m + Kr) if s == 1 else (off, m)
+        n = hi - lo
+        main = lo + (n // TAIL) * TAIL
+        if n < TAIL or n - (main - lo) < 5:       # a short rest is cheaper as scalars
+            main = hi
+        for k in range(lo, main):
+            i, q, qp = np.uint64(k), np.uint64(k - off), np.uint64(k - off - s)
+            a, b, d, w = _model2_term(xe[i], Fb[q], Fb[qp], ue[i], che[i], she[i], s, xj, uj, cj, sj,
+                                      c0, c2, b1)
+            A += a
+            B += b
+            D += d
+            Nj += w
+        if main < hi:
+            for p in range(TAIL):
+                k = hi - TAIL + p
+                i, q, qp = np.uint64(k), np.uint64(k - off), np.uint64(k - off - s)
+                a, b, d, w = _model2_term(xe[i], Fb[q], Fb[qp], ue[i], che[i], she[i], s, xj, uj, cj, sj,
+                                          c0, c2, b1)
+                keep = k >= main
+                A += a if keep else 0.0
+                B += b if keep else 0.0
+                D += d if keep else 0.0
+                Nj += w if keep else 0.0
+    return A, B, D, Nj, Fb[Kl + Kr - 2], Fb[0]
+
+
+@numba.njit(cache=True, fastmath=True, error_model="numpy")
 def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     """One step of (2.21) (scheme 1) or (2.23) (scheme 2); returns interactions used.
 
@@ -251,34 +314,45 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     positions over three periods (entry n + j is particle j); cx: cos x.  b and c_hat
     at the midpoint (x_j + x_i)/2 follow exactly from the half angles:
     sin(mid) = sin(x_j/2) cos(x_i/2) + cos(x_j/2) sin(x_i/2), cos(2 mid) = 1 - 2 sin^2(mid).
+    The weights W_{j,j+sk} of ``model2_weights`` are formed where they are used, on the
+    index window of ``_window``: r_j (l_j) = max(#{d_k <= R}, 1) on the right (left),
+    W = s (F(d_k) - F(d_{k-1})) and s (F(R) - F(d_{K-1})) for the farthest (the same
+    operations as ``model2_weights``; only the order of the sums differs).
     """
     c0, c2, b1 = fields[0], fields[1], fields[2]
     n = un.size
-    W = np.empty(n)
+    FR = antisym_cdf(R, R)
     count = 0
+    lo, hi = n, n
+    Fb = np.empty(2 * n)                        # F(d) of the neighbours
     for j in range(n):
         m = n + j
         xj, uj, cj, sj = xe[m], ue[m], che[m], she[m]
+        lo, hi = _window(xe, m, n, xj, R, lo, hi)
+        Kr, Kl = max(hi - m, 1), max(m - lo, 1)    # r_j, l_j
         A = 0.0
         B = 0.0
         D = 0.0
         Nj = 0.0
+        Fr = 0.0                                # F(d_{K-1}) of each side; F(d_0) = 0
+        Fl = 0.0
+        if Kr + Kl > 2:
+            A, B, D, Nj, Fr, Fl = _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1)
         reach = 0.0
-        for s in (1, -1):                       # right neighbours, then left
-            K = model2_weights(xe, m, s, R, W)
-            for k in range(1, K + 1):
-                i = m + s * k
-                dx = xe[i] - xj
-                Wk = W[k - 1]
-                sm = sj * che[i] + cj * she[i]    # sin of the midpoint
-                bm = b1 * sm
-                chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
-                A += chm * (uj + ue[i]) * Wk
-                B += bm * Wk
-                D += (ue[i] - uj) / dx * Wk
-                Nj += dx * Wk                     # N_{j,delta}
+        for s in (1, -1):                       # the farthest on the right, then on the left
+            K = Kr if s == 1 else Kl
+            i = m + s * K                       # F(d_K) := F(R)
+            dx = xe[i] - xj
+            Wk = s * (FR - (Fr if s == 1 else Fl))
+            sm = sj * che[i] + cj * she[i]
+            bm = b1 * sm
+            chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
+            A += chm * (uj + ue[i]) * Wk
+            B += bm * Wk
+            D += (ue[i] - uj) / dx * Wk
+            Nj += dx * Wk                       # N_{j,delta}
             count += K
-            reach = max(reach, s * (xe[m + s * K] - xj))
+            reach = max(reach, s * dx)
         visc = mu * max(R, reach)                 # mu max{delta_bar, x_j - x_{j-l}, x_{j+r} - x_j}
         if scheme == 1:
             op = b1 * cx[j] * uj + (A - visc * D) / Nj
