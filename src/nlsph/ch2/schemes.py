@@ -194,6 +194,22 @@ def _model1_inner(xe, ue, be, che, lo, hi, s, xj, uj, bj, chj, R, code, scheme):
     return acc
 
 
+@numba.njit(cache=True)
+def _no_second_neighbour(xe, n, R):
+    """True if no particle has a second neighbour within R on either side (delta = h^2):
+    then every window of ``_window`` is the particle and its two next ones (L = r = l = 1),
+    and the updates are three-point stencils, done in one loop over the particles that
+    vectorises.  The tests are those of ``_window``."""
+    if n < 3:
+        return False
+    far = True
+    for j in range(n):
+        m = n + j
+        xj = xe[m]
+        far &= (not xj - xe[m - 2] <= R) and (not -(xj - xe[m + 2]) <= R)
+    return far
+
+
 @numba.njit(cache=True, fastmath=True, error_model="numpy")
 def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     """One step of (2.10) (scheme 1) or (2.12) (scheme 2); returns interactions used.
@@ -205,6 +221,32 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     for k < L and 1 - P(d_{L-1}) for k = L (the same operations as ``model1_weights``;
     only the order of the sum differs)."""
     n = cx.size
+    if _no_second_neighbour(xe, n, R):
+        # L = 1 for every particle: the expressions below with L = 1, P(d_0) = 0, in one
+        # loop; both neighbours are loaded and one selected (no gather)
+        for j in range(n):
+            m = n + j
+            s = 1 if side[j] == 0 else -1
+            uj, bj, chj, xj = ue[m], be[m], che[m], xe[m]
+            left = s == 1
+            ml, mr = np.uint64(m - 1), np.uint64(m + 1)
+            xl, xr, ul, ur, cl, cr = xe[ml], xe[mr], ue[ml], ue[mr], che[ml], che[mr]
+            xi = xl if left else xr
+            ui = ul if left else ur
+            chi = cl if left else cr
+            d = s * (xj - xi)
+            Wk = (1.0 - 0.0) / d
+            if scheme == 1:
+                acc = (chj * uj - chi * ui) * Wk
+            else:
+                bl, br = be[ml], be[mr]
+                bi = bl if left else br
+                acc = ((bj - bi) * uj + chj * uj - chi * ui) * Wk
+            acc *= s
+            if scheme == 1:
+                acc += cx[j] * uj
+            un[j] = uj - dt * acc + dt * f[j]
+        return n
     count = 0
     lo, hi = n, n
     for j in range(n):
@@ -322,6 +364,36 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     c0, c2, b1 = fields[0], fields[1], fields[2]
     n = un.size
     FR = antisym_cdf(R, R)
+    if _no_second_neighbour(xe, n, R):
+        # r_j = l_j = 1 for every particle: the expressions below with K = 1, F(d_0) = 0,
+        # in one loop
+        for j in range(n):
+            m = n + j
+            xj, uj, cj, sj = xe[m], ue[m], che[m], she[m]
+            A = 0.0
+            B = 0.0
+            D = 0.0
+            Nj = 0.0
+            reach = 0.0
+            for s in (1, -1):
+                i = m + s
+                dx = xe[i] - xj
+                Wk = s * (FR - 0.0)
+                sm = sj * che[i] + cj * she[i]
+                bm = b1 * sm
+                chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
+                A += chm * (uj + ue[i]) * Wk
+                B += bm * Wk
+                D += (ue[i] - uj) / dx * Wk
+                Nj += dx * Wk
+                reach = max(reach, s * dx)
+            visc = mu * max(R, reach)
+            if scheme == 1:
+                op = b1 * cx[j] * uj + (A - visc * D) / Nj
+            else:
+                op = 2.0 * B / Nj * uj + (A - visc * D) / Nj
+            un[j] = uj - dt * op + dt * f[j]
+        return 2 * n
     count = 0
     lo, hi = n, n
     Fb = np.empty(2 * n)                        # F(d) of the neighbours
