@@ -72,6 +72,39 @@ def positions(s0, c0, t, x, b1=1.0):
 
 
 @numba.njit(cache=True)
+def _source3(cosx, sinx, C0, C1, side, out):
+    # _source for K = 3 in one pass: the same operations per particle in the same order,
+    # the k loop unrolled so that the particle loop is innermost and vectorises
+    a0, a1 = C0[3].real, C1[3].real
+    r10, i10, r11, i11 = C0[4].real, C0[4].imag, C1[4].real, C1[4].imag
+    q10, p10, q11, p11 = C0[2].real, C0[2].imag, C1[2].real, C1[2].imag
+    r20, i20, r21, i21 = C0[5].real, C0[5].imag, C1[5].real, C1[5].imag
+    q20, p20, q21, p21 = C0[1].real, C0[1].imag, C1[1].real, C1[1].imag
+    r30, i30, r31, i31 = C0[6].real, C0[6].imag, C1[6].real, C1[6].imag
+    q30, p30, q31, p31 = C0[0].real, C0[0].imag, C1[0].real, C1[0].imag
+    for j in range(out.size):
+        c, d = cosx[j], sinx[j]
+        first = side[j] == 0
+        acc = a0 if first else a1
+        a, b = 1.0, 0.0
+        pr = a * c - b * d                # k = 1
+        pi = a * d + b * c
+        ar, ai, br, bi = (r10, i10, q10, p10) if first else (r11, i11, q11, p11)
+        acc += (ar * pr - ai * pi) + (br * pr - bi * (-pi))
+        a, b = pr, pi                     # k = 2
+        pr = a * c - b * d
+        pi = a * d + b * c
+        ar, ai, br, bi = (r20, i20, q20, p20) if first else (r21, i21, q21, p21)
+        acc += (ar * pr - ai * pi) + (br * pr - bi * (-pi))
+        a, b = pr, pi                     # k = 3
+        pr = a * c - b * d
+        pi = a * d + b * c
+        ar, ai, br, bi = (r30, i30, q30, p30) if first else (r31, i31, q31, p31)
+        acc += (ar * pr - ai * pi) + (br * pr - bi * (-pi))
+        out[j] = acc
+
+
+@numba.njit(cache=True)
 def _source(cosx, sinx, t, coef, side, out):
     # f_j = Re sum_k C_k(t) z_j^k with z_j = exp(i x_j); coef[s, k+K, m] multiplies exp(i(m-1)t)
     K = (coef.shape[1] - 1) // 2
@@ -88,6 +121,9 @@ def _source(cosx, sinx, t, coef, side, out):
     # Re(C' conj(zk)) = C'.re zk.re - C'.im (-zk.im); acc += Re(C zk) + Re(C' conj(zk)).
     n = out.size
     s1 = coef.shape[0] - 1                # Model II and local sources: side 0 only
+    if K == 3:                            # every source of section 2.3: one pass
+        _source3(cosx, sinx, C[0], C[s1], side, out)
+        return
     zr = np.ones(n)
     zi = np.zeros(n)
     for j in range(n):
@@ -176,6 +212,22 @@ def _window(xe, m, n, xj, R, lo, hi):
     return lo, hi
 
 
+@numba.njit(cache=True)
+def _no_second_neighbour(xe, n, R):
+    """True if no particle has a second neighbour within R on either side (delta = h^2):
+    then every window of ``_window`` is the particle and its two next ones (L = r = l = 1),
+    and the updates are three-point stencils, done in one loop over the particles that
+    vectorises.  The tests are those of ``_window``."""
+    if n < 3:
+        return False
+    far = True
+    for j in range(n):
+        m = n + j
+        xj = xe[m]
+        far &= (not xj - xe[m - 2] <= R) and (not -(xj - xe[m + 2]) <= R)
+    return far
+
+
 @numba.njit(cache=True, fastmath=True, error_model="numpy")
 def _model1_inner(xe, ue, be, che, lo, hi, s, xj, uj, bj, chj, R, code, scheme):
     # sum over the neighbours i in [lo, hi) but the farthest: W = (P(d) - P(d_prev)) / d with
@@ -192,22 +244,6 @@ def _model1_inner(xe, ue, be, che, lo, hi, s, xj, uj, bj, chj, R, code, scheme):
         else:
             acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * Wk
     return acc
-
-
-@numba.njit(cache=True)
-def _no_second_neighbour(xe, n, R):
-    """True if no particle has a second neighbour within R on either side (delta = h^2):
-    then every window of ``_window`` is the particle and its two next ones (L = r = l = 1),
-    and the updates are three-point stencils, done in one loop over the particles that
-    vectorises.  The tests are those of ``_window``."""
-    if n < 3:
-        return False
-    far = True
-    for j in range(n):
-        m = n + j
-        xj = xe[m]
-        far &= (not xj - xe[m - 2] <= R) and (not -(xj - xe[m + 2]) <= R)
-    return far
 
 
 @numba.njit(cache=True, fastmath=True, error_model="numpy")
