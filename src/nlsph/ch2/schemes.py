@@ -562,14 +562,9 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
             count += _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un)
         else:
             count += _model2_update(xe, ue, hce, hse, cx, R, mu, scheme, dt, f, un, fields)
-        umax = 0.0
         blown = False
-        for j in range(n):
-            a = abs(un[j])
-            if not a <= bound:                  # NaN fails every comparison
-                blown = True
-                break
-            umax = max(umax, a)
+        for j in range(n):                      # no early exit, so that it vectorises
+            blown |= not abs(un[j]) <= bound    # NaN fails every comparison
         if blown:
             unstable = step + 1
             if np.all(np.isfinite(un)):         # U^k is finite: keep it
@@ -581,6 +576,9 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
                 history[done] = np.max(np.abs(u))
             break
         if record:
+            umax = 0.0
+            for j in range(n):
+                umax = max(umax, abs(un[j]))
             history[step + 1] = umax
         u, un = un, u
     positions(s0, h0, done * dt, x, b1)
