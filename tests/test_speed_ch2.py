@@ -8,7 +8,7 @@ import pytest
 from nlsph.ch2 import runs as experiments, sources   # experiments is a package of modules since b996f29
 from nlsph.ch2.baseline import simulate_numpy
 from nlsph.ch2.kernels import get_kernel
-from nlsph.ch2.schemes import _model1_update, model1_weights, simulate
+from nlsph.ch2.schemes import _model1_update, _model2_update, model1_weights, model2_weights, simulate
 
 
 @numba.njit(cache=True, fastmath=True)
@@ -39,7 +39,7 @@ def _model1_update_unfused(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un
 
 @pytest.mark.parametrize("code", [0, 1])
 @pytest.mark.parametrize("scheme", [1, 2])
-@pytest.mark.parametrize("R", [1e-4, 0.05, 0.4])
+@pytest.mark.parametrize("R", [1e-6, 1e-4, 0.05, 0.4])   # 1e-6, 1e-4: the three-point path
 def test_fused_model1_update_equals_unfused(code, scheme, R):
     rng = np.random.default_rng(3)
     n = 200
@@ -51,6 +51,61 @@ def test_fused_model1_update_equals_unfused(code, scheme, R):
     a, b = np.empty(n), np.empty(n)
     ca = _model1_update(xe, ue, cx, be, che, R, code, scheme, 1e-3, f, side, a)
     cb = _model1_update_unfused(xe, ue, cx, be, che, R, code, scheme, 1e-3, f, side, b)
+    assert ca == cb
+    assert np.abs(a - b).max() <= 1e-15 * np.abs(b).max()
+
+
+@numba.njit(cache=True, fastmath=True)
+def _model2_update_reference(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
+    # weights into a buffer (model2_weights), then the sums: the kernel before the index window
+    c0, c2, b1 = fields[0], fields[1], fields[2]
+    n = un.size
+    W = np.empty(n)
+    count = 0
+    for j in range(n):
+        m = n + j
+        xj, uj, cj, sj = xe[m], ue[m], che[m], she[m]
+        A = B = D = Nj = reach = 0.0
+        for s in (1, -1):
+            K = model2_weights(xe, m, s, R, W)
+            for k in range(1, K + 1):
+                i = m + s * k
+                dx = xe[i] - xj
+                sm = sj * che[i] + cj * she[i]
+                bm = b1 * sm
+                chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
+                A += chm * (uj + ue[i]) * W[k - 1]
+                B += bm * W[k - 1]
+                D += (ue[i] - uj) / dx * W[k - 1]
+                Nj += dx * W[k - 1]
+            count += K
+            reach = max(reach, s * (xe[m + s * K] - xj))
+        visc = mu * max(R, reach)
+        if scheme == 1:
+            op = b1 * cx[j] * uj + (A - visc * D) / Nj
+        else:
+            op = 2.0 * B / Nj * uj + (A - visc * D) / Nj
+        un[j] = uj - dt * op + dt * f[j]
+    return count
+
+
+@pytest.mark.parametrize("scheme", [1, 2])
+@pytest.mark.parametrize("R", [1e-6, 1e-4, 0.05, 0.4, 3.0])
+@pytest.mark.parametrize("uniform", [False, True])
+def test_model2_update_equals_reference(scheme, R, uniform):
+    # R = 1e-6, 1e-4 (and 0.05 on the uniform start): no second neighbour within R, the three-point
+    # path; the others the index windows (R = 3: almost half the period on each side)
+    rng = np.random.default_rng(5)
+    n = 200
+    x = 2 * np.pi / n * np.arange(n) if uniform else np.sort(rng.uniform(0, 2 * np.pi, n))
+    xe = np.concatenate([x - 2 * np.pi, x, x + 2 * np.pi])
+    ue = np.tile(np.cos(3 * x), 3)
+    cx, f = np.cos(x), rng.standard_normal(n)
+    fields = np.array([0.0, 1.0 / 3.0, 1.0])
+    a, b = np.empty(n), np.empty(n)
+    ca = _model2_update(xe, ue, np.cos(xe / 2), np.sin(xe / 2), cx, R, 4 / 3, scheme, 1e-3, f, a, fields)
+    cb = _model2_update_reference(xe, ue, np.cos(xe / 2), np.sin(xe / 2), cx, R, 4 / 3, scheme, 1e-3, f, b,
+                                  fields)
     assert ca == cb
     assert np.abs(a - b).max() <= 1e-15 * np.abs(b).max()
 
