@@ -72,6 +72,39 @@ def positions(s0, c0, t, x, b1=1.0):
 
 
 @numba.njit(cache=True)
+def _source3(cosx, sinx, C0, C1, side, out):
+    # _source for K = 3 in one pass: the same operations per particle in the same order,
+    # the k loop unrolled so that the particle loop is innermost and vectorises
+    a0, a1 = C0[3].real, C1[3].real
+    r10, i10, r11, i11 = C0[4].real, C0[4].imag, C1[4].real, C1[4].imag
+    q10, p10, q11, p11 = C0[2].real, C0[2].imag, C1[2].real, C1[2].imag
+    r20, i20, r21, i21 = C0[5].real, C0[5].imag, C1[5].real, C1[5].imag
+    q20, p20, q21, p21 = C0[1].real, C0[1].imag, C1[1].real, C1[1].imag
+    r30, i30, r31, i31 = C0[6].real, C0[6].imag, C1[6].real, C1[6].imag
+    q30, p30, q31, p31 = C0[0].real, C0[0].imag, C1[0].real, C1[0].imag
+    for j in range(out.size):
+        c, d = cosx[j], sinx[j]
+        first = side[j] == 0
+        acc = a0 if first else a1
+        a, b = 1.0, 0.0
+        pr = a * c - b * d                # k = 1
+        pi = a * d + b * c
+        ar, ai, br, bi = (r10, i10, q10, p10) if first else (r11, i11, q11, p11)
+        acc += (ar * pr - ai * pi) + (br * pr - bi * (-pi))
+        a, b = pr, pi                     # k = 2
+        pr = a * c - b * d
+        pi = a * d + b * c
+        ar, ai, br, bi = (r20, i20, q20, p20) if first else (r21, i21, q21, p21)
+        acc += (ar * pr - ai * pi) + (br * pr - bi * (-pi))
+        a, b = pr, pi                     # k = 3
+        pr = a * c - b * d
+        pi = a * d + b * c
+        ar, ai, br, bi = (r30, i30, q30, p30) if first else (r31, i31, q31, p31)
+        acc += (ar * pr - ai * pi) + (br * pr - bi * (-pi))
+        out[j] = acc
+
+
+@numba.njit(cache=True)
 def _source(cosx, sinx, t, coef, side, out):
     # f_j = Re sum_k C_k(t) z_j^k with z_j = exp(i x_j); coef[s, k+K, m] multiplies exp(i(m-1)t)
     K = (coef.shape[1] - 1) // 2
@@ -82,16 +115,33 @@ def _source(cosx, sinx, t, coef, side, out):
         for k in range(coef.shape[1]):
             for m in range(3):
                 C[s, k] += coef[s, k, m] * et[m]
-    for j in range(out.size):
-        s = side[j]
-        z = complex(cosx[j], sinx[j])
-        zk = 1.0 + 0.0j
-        acc = C[s, K].real
-        for k in range(1, K + 1):
-            zk *= z
-            # real f: the k and -k terms are conjugate-symmetric up to rounding
-            acc += (C[s, K + k] * zk).real + (C[s, K - k] * zk.conjugate()).real
-        out[j] = acc
+    # Real arithmetic, k outer and particles inner so that the particle loop vectorises.
+    # The operations are those of the complex form, in the same order (bit-identical):
+    # zk *= z is (zr zr' - zi zi', zr zi' + zi zr'); Re(C zk) = C.re zk.re - C.im zk.im;
+    # Re(C' conj(zk)) = C'.re zk.re - C'.im (-zk.im); acc += Re(C zk) + Re(C' conj(zk)).
+    n = out.size
+    s1 = coef.shape[0] - 1                # Model II and local sources: side 0 only
+    if K == 3:                            # every source of section 2.3: one pass
+        _source3(cosx, sinx, C[0], C[s1], side, out)
+        return
+    zr = np.ones(n)
+    zi = np.zeros(n)
+    for j in range(n):
+        out[j] = C[0, K].real if side[j] == 0 else C[s1, K].real
+    for k in range(1, K + 1):
+        ar0, ai0, ar1, ai1 = C[0, K + k].real, C[0, K + k].imag, C[s1, K + k].real, C[s1, K + k].imag
+        br0, bi0, br1, bi1 = C[0, K - k].real, C[0, K - k].imag, C[s1, K - k].real, C[s1, K - k].imag
+        for j in range(n):
+            c, d = cosx[j], sinx[j]
+            a, b = zr[j], zi[j]
+            pr = a * c - b * d
+            pi = a * d + b * c
+            zr[j] = pr
+            zi[j] = pi
+            first = side[j] == 0
+            ar, ai = (ar0, ai0) if first else (ar1, ai1)
+            br, bi = (br0, bi0) if first else (br1, bi1)
+            out[j] += (ar * pr - ai * pi) + (br * pr - bi * (-pi))
 
 
 @numba.njit(cache=True, inline="always")
@@ -144,40 +194,126 @@ def model2_weights(xe, m, s, R, W):
         k += 1
 
 
-@numba.njit(cache=True, fastmath=True)
+@numba.njit(cache=True)
+def _window(xe, m, n, xj, R, lo, hi):
+    """Move the neighbour window of particle m (entry m of xe) on from the previous one.
+
+    lo: smallest index with xj - xe[lo] <= R, hi: largest with -(xj - xe[hi]) <= R,
+    each at most n - 1 entries from m (the cap k < n - 1 of ``model1_weights``).  The
+    particles are ordered, so both only move up from particle to particle."""
+    lo = max(lo, m - (n - 1))
+    while lo < m and not xj - xe[lo] <= R:
+        lo += 1
+    while lo > m - (n - 1) and xj - xe[lo - 1] <= R:
+        lo -= 1
+    hi = max(hi, m)
+    while hi < m + (n - 1) and -(xj - xe[hi + 1]) <= R:
+        hi += 1
+    return lo, hi
+
+
+@numba.njit(cache=True)
+def _no_second_neighbour(xe, n, R):
+    """True if no particle has a second neighbour within R on either side (delta = h^2):
+    then every window of ``_window`` is the particle and its two next ones (L = r = l = 1),
+    and the updates are three-point stencils, done in one loop over the particles that
+    vectorises.  The tests are those of ``_window``."""
+    if n < 3:
+        return False
+    far = True
+    for j in range(n):
+        m = n + j
+        xj = xe[m]
+        far &= (not xj - xe[m - 2] <= R) and (not -(xj - xe[m + 2]) <= R)
+    return far
+
+
+@numba.njit(cache=True, fastmath=True, error_model="numpy")
+def _model1_inner(xe, ue, be, che, lo, hi, s, xj, uj, bj, chj, R, code, scheme):
+    # sum over the neighbours i in [lo, hi) but the farthest: W = (P(d) - P(d_prev)) / d with
+    # d_prev the distance of the next closer one, i + s (P(0) = 0).  Countable, unit stride
+    # and a pure reduction, so it vectorises (fastmath reassociates the sum).
+    # unsigned indices: no wrap-around test for negative ones, which would turn the loads into gathers
+    acc = 0.0
+    for k in range(lo, hi):
+        i, ip = np.uint64(k), np.uint64(k + s)
+        d = s * (xj - xe[i])
+        Wk = (moment_cdf(d, R, code) - moment_cdf(s * (xj - xe[ip]), R, code)) / d
+        if scheme == 1:
+            acc += (chj * uj - che[i] * ue[i]) * Wk
+        else:
+            acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * Wk
+    return acc
+
+
+@numba.njit(cache=True, fastmath=True, error_model="numpy")
 def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     """One step of (2.10) (scheme 1) or (2.12) (scheme 2); returns interactions used.
 
     xe, ue, be, che: positions (unwrapped), u, b = sin x and c_hat over three periods
     (entry n + j is particle j); cx: cos x at the particles.  The weights W^L_{k,j} of
-    ``model1_weights`` are formed and used in the same pass (same operations in the
-    same order, so the result is bit-identical to weights-then-update)."""
+    ``model1_weights`` are formed where they are used: the neighbours are the index
+    window found by ``_window``, L = max(#{d_k <= R}, 1), W_k d_k = P(d_k) - P(d_{k-1})
+    for k < L and 1 - P(d_{L-1}) for k = L (the same operations as ``model1_weights``;
+    only the order of the sum differs)."""
     n = cx.size
+    if _no_second_neighbour(xe, n, R):
+        # L = 1 for every particle: the expressions below with L = 1, P(d_0) = 0, in one
+        # loop; both neighbours are loaded and one selected (no gather)
+        for j in range(n):
+            m = n + j
+            s = 1 if side[j] == 0 else -1
+            uj, bj, chj, xj = ue[m], be[m], che[m], xe[m]
+            left = s == 1
+            ml, mr = np.uint64(m - 1), np.uint64(m + 1)
+            xl, xr, ul, ur, cl, cr = xe[ml], xe[mr], ue[ml], ue[mr], che[ml], che[mr]
+            xi = xl if left else xr
+            ui = ul if left else ur
+            chi = cl if left else cr
+            d = s * (xj - xi)
+            Wk = (1.0 - 0.0) / d
+            if scheme == 1:
+                acc = (chj * uj - chi * ui) * Wk
+            else:
+                bl, br = be[ml], be[mr]
+                bi = bl if left else br
+                acc = ((bj - bi) * uj + chj * uj - chi * ui) * Wk
+            acc *= s
+            if scheme == 1:
+                acc += cx[j] * uj
+            un[j] = uj - dt * acc + dt * f[j]
+        return n
     count = 0
+    lo, hi = n, n
     for j in range(n):
         m = n + j
         s = 1 if side[j] == 0 else -1          # side 0: c_hat > 0, upwind neighbours on the left
         uj, bj, chj, xj = ue[m], be[m], che[m], xe[m]
-        acc = 0.0
-        prev = 0.0
-        d = s * (xj - xe[m - s])
-        k = 1
-        while True:
-            dn = s * (xj - xe[m - s * (k + 1)]) if k < n - 1 else np.inf
-            last = not (d <= R and dn <= R)
-            P = 1.0 if last else moment_cdf(d, R, code)
-            Wk = (P - prev) / d
-            i = m - s * k
+        lo, hi = _window(xe, m, n, xj, R, lo, hi)
+        L = max(m - lo if s == 1 else hi - m, 1)
+        a, b = (m - L + 1, m) if s == 1 else (m + 1, m + L)
+        # the constants select one specialised (vectorised) loop each
+        if b <= a:
+            acc = 0.0
+        elif code == 0:
             if scheme == 1:
-                acc += (chj * uj - che[i] * ue[i]) * Wk
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 0, 1)
             else:
-                acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * Wk
-            if last:
-                break
-            prev = P
-            d = dn
-            k += 1
-        count += k
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 0, 2)
+        else:
+            if scheme == 1:
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 1, 1)
+            else:
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 1, 2)
+        i = m - s * L                          # the farthest: P(d_L) := P(R) = 1
+        d = s * (xj - xe[i])
+        Pp = moment_cdf(s * (xj - xe[i + s]), R, code) if L > 1 else 0.0      # P(d_0) = 0
+        Wk = (1.0 - Pp) / d
+        if scheme == 1:
+            acc += (chj * uj - che[i] * ue[i]) * Wk
+        else:
+            acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * Wk
+        count += L
         acc *= s
         if scheme == 1:
             acc += cx[j] * uj                  # b'(x_j) u_j  (cx holds b')
@@ -185,7 +321,70 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     return count
 
 
-@numba.njit(cache=True, fastmath=True)
+@numba.njit(cache=True, inline="always")
+def _model2_term(xi, Fi, Fp, ui, chi, shi, s, xj, uj, cj, sj, c0, c2, b1):
+    # terms of A, B, D, N of a neighbour at xi (not the farthest) on side s: W = s (Fi - Fp)
+    # with Fi = F(d) and Fp = F(d_prev) of the next closer neighbour (F(0) = 0).
+    # Scalars only: an inlined function taking arrays costs two atomic reference counts per use.
+    dx = xi - xj
+    Wk = s * (Fi - Fp)
+    sm = sj * chi + cj * shi          # sin of the midpoint
+    bm = b1 * sm
+    chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
+    return chm * (uj + ui) * Wk, bm * Wk, (ui - uj) / dx * Wk, dx * Wk
+
+
+TAIL = 8      # vector width x interleave of the loops below (AVX2/AVX-512: 4 doubles x 2)
+
+
+@numba.njit(cache=True, fastmath=True, error_model="numpy")
+def _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1):
+    # Sums A, B, D, N over the neighbours of both sides but the farthest of each, and
+    # F(d_{K-1}) of the farthest inner neighbour of each side.  F(d) is formed once per
+    # neighbour, at Fb[k - off] for k in [m - Kl + 1, m + Kr) (F(0) = 0 at k = m); then
+    # W = s (F(d) - F(d_prev)) with d_prev the distance of the next closer one, k - s.
+    # Countable, unit stride (unsigned indices: no wrap-around test, which would turn
+    # vector loads into gathers) and pure reductions, so the loops vectorise (fastmath
+    # reassociates the sums).  A rest of r = (hi - lo) % TAIL >= 5 neighbours is summed
+    # as a fixed block of TAIL that overlaps the main loop, the overlap masked to zero,
+    # instead of a scalar remainder loop.
+    off = m - Kl + 1
+    for k in range(off, m + Kr):
+        Fb[np.uint64(k - off)] = antisym_cdf(abs(xe[np.uint64(k)] - xj), R)
+    Fb[m - off] = 0.0
+    A = 0.0
+    B = 0.0
+    D = 0.0
+    Nj = 0.0
+    for s in (1, -1):
+        lo, hi = (m + 1, m + Kr) if s == 1 else (off, m)
+        n = hi - lo
+        main = lo + (n // TAIL) * TAIL
+        if n < TAIL or n - (main - lo) < 5:       # a short rest is cheaper as scalars
+            main = hi
+        for k in range(lo, main):
+            i, q, qp = np.uint64(k), np.uint64(k - off), np.uint64(k - off - s)
+            a, b, d, w = _model2_term(xe[i], Fb[q], Fb[qp], ue[i], che[i], she[i], s, xj, uj, cj, sj,
+                                      c0, c2, b1)
+            A += a
+            B += b
+            D += d
+            Nj += w
+        if main < hi:
+            for p in range(TAIL):
+                k = hi - TAIL + p
+                i, q, qp = np.uint64(k), np.uint64(k - off), np.uint64(k - off - s)
+                a, b, d, w = _model2_term(xe[i], Fb[q], Fb[qp], ue[i], che[i], she[i], s, xj, uj, cj, sj,
+                                          c0, c2, b1)
+                keep = k >= main
+                A += a if keep else 0.0
+                B += b if keep else 0.0
+                D += d if keep else 0.0
+                Nj += w if keep else 0.0
+    return A, B, D, Nj, Fb[Kl + Kr - 2], Fb[0]
+
+
+@numba.njit(cache=True, fastmath=True, error_model="numpy")
 def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     """One step of (2.21) (scheme 1) or (2.23) (scheme 2); returns interactions used.
 
@@ -193,34 +392,75 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     positions over three periods (entry n + j is particle j); cx: cos x.  b and c_hat
     at the midpoint (x_j + x_i)/2 follow exactly from the half angles:
     sin(mid) = sin(x_j/2) cos(x_i/2) + cos(x_j/2) sin(x_i/2), cos(2 mid) = 1 - 2 sin^2(mid).
+    The weights W_{j,j+sk} of ``model2_weights`` are formed where they are used, on the
+    index window of ``_window``: r_j (l_j) = max(#{d_k <= R}, 1) on the right (left),
+    W = s (F(d_k) - F(d_{k-1})) and s (F(R) - F(d_{K-1})) for the farthest (the same
+    operations as ``model2_weights``; only the order of the sums differs).
     """
     c0, c2, b1 = fields[0], fields[1], fields[2]
     n = un.size
-    W = np.empty(n)
-    count = 0
-    for j in range(n):
-        m = n + j
-        xj, uj, cj, sj = xe[m], ue[m], che[m], she[m]
-        A = 0.0
-        B = 0.0
-        D = 0.0
-        Nj = 0.0
-        reach = 0.0
-        for s in (1, -1):                       # right neighbours, then left
-            K = model2_weights(xe, m, s, R, W)
-            for k in range(1, K + 1):
-                i = m + s * k
+    FR = antisym_cdf(R, R)
+    if _no_second_neighbour(xe, n, R):
+        # r_j = l_j = 1 for every particle: the expressions below with K = 1, F(d_0) = 0,
+        # in one loop
+        for j in range(n):
+            m = n + j
+            xj, uj, cj, sj = xe[m], ue[m], che[m], she[m]
+            A = 0.0
+            B = 0.0
+            D = 0.0
+            Nj = 0.0
+            reach = 0.0
+            for s in (1, -1):
+                i = m + s
                 dx = xe[i] - xj
-                Wk = W[k - 1]
-                sm = sj * che[i] + cj * she[i]    # sin of the midpoint
+                Wk = s * (FR - 0.0)
+                sm = sj * che[i] + cj * she[i]
                 bm = b1 * sm
                 chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
                 A += chm * (uj + ue[i]) * Wk
                 B += bm * Wk
                 D += (ue[i] - uj) / dx * Wk
-                Nj += dx * Wk                     # N_{j,delta}
+                Nj += dx * Wk
+                reach = max(reach, s * dx)
+            visc = mu * max(R, reach)
+            if scheme == 1:
+                op = b1 * cx[j] * uj + (A - visc * D) / Nj
+            else:
+                op = 2.0 * B / Nj * uj + (A - visc * D) / Nj
+            un[j] = uj - dt * op + dt * f[j]
+        return 2 * n
+    count = 0
+    lo, hi = n, n
+    Fb = np.empty(2 * n)                        # F(d) of the neighbours
+    for j in range(n):
+        m = n + j
+        xj, uj, cj, sj = xe[m], ue[m], che[m], she[m]
+        lo, hi = _window(xe, m, n, xj, R, lo, hi)
+        Kr, Kl = max(hi - m, 1), max(m - lo, 1)    # r_j, l_j
+        A = 0.0
+        B = 0.0
+        D = 0.0
+        Nj = 0.0
+        Fr = 0.0                                # F(d_{K-1}) of each side; F(d_0) = 0
+        Fl = 0.0
+        if Kr + Kl > 2:
+            A, B, D, Nj, Fr, Fl = _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1)
+        reach = 0.0
+        for s in (1, -1):                       # the farthest on the right, then on the left
+            K = Kr if s == 1 else Kl
+            i = m + s * K                       # F(d_K) := F(R)
+            dx = xe[i] - xj
+            Wk = s * (FR - (Fr if s == 1 else Fl))
+            sm = sj * che[i] + cj * she[i]
+            bm = b1 * sm
+            chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
+            A += chm * (uj + ue[i]) * Wk
+            B += bm * Wk
+            D += (ue[i] - uj) / dx * Wk
+            Nj += dx * Wk                       # N_{j,delta}
             count += K
-            reach = max(reach, s * (xe[m + s * K] - xj))
+            reach = max(reach, s * dx)
         visc = mu * max(R, reach)                 # mu max{delta_bar, x_j - x_{j-l}, x_{j+r} - x_j}
         if scheme == 1:
             op = b1 * cx[j] * uj + (A - visc * D) / Nj
@@ -230,7 +470,7 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     return count
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")    # no ZeroDivisionError branch: loops vectorise
 def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
              bound=1e300, history=np.empty(0)):
     """Run n_steps of forward Euler from U^0 = u0 at x0.
@@ -275,6 +515,8 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
         eb = math.exp(b1 * t)
         for j in range(n):
             x[j] = 2.0 * math.atan2(s0[j] * eb, h0[j])       # positions(), inlined
+        # everything else per particle in a second loop without calls, which vectorises
+        for j in range(n):
             # half angle of x = 2 atan2(s0 e^{b1 t}, h0) without trigonometry
             hs, hc = s0[j] * eb, h0[j]
             rinv = 1.0 / math.sqrt(hs * hs + hc * hc)
@@ -320,14 +562,9 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
             count += _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un)
         else:
             count += _model2_update(xe, ue, hce, hse, cx, R, mu, scheme, dt, f, un, fields)
-        umax = 0.0
         blown = False
-        for j in range(n):
-            a = abs(un[j])
-            if not a <= bound:                  # NaN fails every comparison
-                blown = True
-                break
-            umax = max(umax, a)
+        for j in range(n):                      # no early exit, so that it vectorises
+            blown |= not abs(un[j]) <= bound    # NaN fails every comparison
         if blown:
             unstable = step + 1
             if np.all(np.isfinite(un)):         # U^k is finite: keep it
@@ -339,6 +576,9 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
                 history[done] = np.max(np.abs(u))
             break
         if record:
+            umax = 0.0
+            for j in range(n):
+                umax = max(umax, abs(un[j]))
             history[step + 1] = umax
         u, un = un, u
     positions(s0, h0, done * dt, x, b1)
