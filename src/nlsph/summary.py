@@ -358,6 +358,8 @@ class InlineValues(dict):
         the fitted order of the one summary row of ``experiment`` whose series label
         contains every comma-separated ``key=value`` of ``series`` and none of its
         ``key!=value`` (``fit`` is "all" or "finest3");
+    ``rows(experiments, series="")``
+        the matching rows of the summary (a DataFrame);
     ``orders(experiments, series="", fit="all", spec=".2f")``
         ``"lo–hi"`` over every matching row of the (space-separated) experiments (one
         value if they agree to ``spec``);
@@ -379,7 +381,7 @@ class InlineValues(dict):
         self.results = Path(results)
         self._summary = None
         self._nc = {}
-        self.update(order=self.order, orders=self.orders, nc=self.nc, csv=self.csv, at=self.at, f=_f_inline, seq=_seq,
+        self.update(order=self.order, orders=self.orders, rows=self.rows, nc=self.nc, csv=self.csv, at=self.at, f=_f_inline, seq=_seq,
                     rng=_range, np=np, float=float, int=int, len=len, min=min, max=max, abs=abs)
 
     @property
@@ -439,7 +441,8 @@ def _seq(values, spec: str = ".2f", sep: str = " → ") -> str:
 def render_inline(expr: str, values: InlineValues) -> str:
     """``str(eval(expr))`` in ``values``; any failure is a ValueError naming ``expr``."""
     try:
-        out = eval(expr, {"__builtins__": {}}, values)  # noqa: S307 (the README's own expressions)
+        # the names as globals, so that comprehensions inside an expression see them too
+        out = eval(expr, {"__builtins__": {}, **values})  # noqa: S307 (the README's own expressions)
     except Exception as exc:  # noqa: BLE001 -- reported with the expression
         raise ValueError(f"inline value <!--v {expr} -->: {type(exc).__name__}: {exc}") from exc
     return str(out)
