@@ -17,9 +17,11 @@ Bulk nodes (whose whole stencil lies in Ω) use one moment-fitted stencil applie
 FFT on the periodic grid; the remaining nodes within delta + h of the hole get
 per-node moment-fitted rows (a sparse matrix).  Unknowns are the nodes of Ω (|x| > 1).
 The linear systems are solved by right-preconditioned GMRES; the preconditioner
-inverts the bulk symbol by FFT on the full periodic grid and adds Jacobi sweeps on
-the near-hole rows (the former AMG preconditioner on the 5-point Laplacian is kept
-as an option).
+inverts the bulk symbol by FFT on the full periodic grid, the residual extended into
+the hole by its odd Kelvin image (so that the periodic inverse nearly vanishes on the
+circle), and adds Jacobi sweeps on the near-hole rows.  The zero extension
+(``precond="fft"``, the former default) and the former AMG preconditioner on the
+5-point Laplacian are kept as options.
 """
 
 from __future__ import annotations
@@ -198,33 +200,47 @@ class Discretization:
         n = self.idx.size
         return spla.LinearOperator((n, n), matvec=self.matvec, dtype=float)
 
-    def preconditioner(self, kind="fft", sweeps=3):
+    def preconditioner(self, kind="image", sweeps=3, r0=0.5):
         """Approximate inverse of the operator, a function r -> z.
 
-        ``"fft"`` (default): invert the Fourier symbol d_bulk - K_hat(k) of the periodic
-        bulk stencil on the full grid (residual extended by zero into U, result restricted
-        to Ω, mean mode given the symbol of the lowest nonzero mode), then ``sweeps``
-        Jacobi corrections on the near-hole rows, z_i += (r - A z)_i / A_ii.  Bulk rows
-        of A equal the periodic stencil, so A M = I except on the near-hole rows; the
-        Jacobi sweeps carry Morris' large ghost diagonals there (Morris at delta = 0.05,
-        N = 640: 291 iterations with the bare FFT inverse, 23 with these sweeps).
+        ``"image"`` (default): invert the Fourier symbol d_bulk - K_hat(k) of the
+        periodic bulk stencil on the full grid, the residual extended into the hole U
+        by its odd Kelvin image, r(x) = -|x|^-4 chi(|x|) r(x/|x|^2) for x in U (bilinear
+        interpolation from the nodes of Ω, chi a smooth cut-off from 1 at |x| = 1 to 0 at
+        |x| = r0, so that the images x/|x|^2 stay in the square); result restricted to
+        Ω, mean mode given the symbol of the lowest nonzero mode; then ``sweeps`` Jacobi
+        corrections on the near-hole rows, z_i += (r - A z)_i / A_ii.
+        ``"fft"``: the same with the residual extended by zero into U (the former
+        default).
+        Bulk rows of A equal the periodic stencil, so A M = I except on the near-hole
+        rows, whichever extension is used.  With the zero extension the near-hole block
+        of A M has outlying eigenvalues about 1 + 0.1/(j delta) for the angular modes
+        cos(j theta), sin(j theta) (delta = 0.1, 0.05), so the iterations grow as delta
+        shrinks (13, 17, 22 at delta = 0.1, 0.05, 0.025, h = delta/8); the odd image
+        makes the periodic inverse nearly vanish on the circle, as the Dirichlet
+        solution does, and the iterations stay at 9-12.  The Jacobi sweeps carry
+        Morris' large ghost diagonals (Morris at delta = 0.05, N = 640: 291 iterations
+        with the bare FFT inverse, 23 with these sweeps).
         ``"amg"``: the former AMG V-cycle on the 5-point Laplacian (kept for comparison).
         """
         if kind == "amg":
             return self._amg_preconditioner().matvec
-        if kind != "fft":
-            raise ValueError(f"kind must be 'fft' or 'amg', got {kind!r}")
+        if kind not in ("image", "fft"):
+            raise ValueError(f"kind must be 'image', 'fft' or 'amg', got {kind!r}")
         N, mask, near, S = self.N, self.mask, self.near, self.S
         sym = (self.d_bulk - self.K_hat).real           # even stencil: real symbol
         sym[0, 0] = sym[0, 1]                            # mean mode: zero in the bulk symbol
         inv_sym = 1.0 / sym
         inv_dn = 1.0 / S[np.arange(near.size), near].A1
         stats = self._stats
+        hole, Q = (self._kelvin_image(r0) if kind == "image"
+                   else (np.zeros(0, np.int64), sp.csr_matrix((0, self.idx.size))))
 
         def apply(r):
             t0 = time.perf_counter()
             full = np.zeros(N * N)
             full[mask] = r
+            full[hole] = Q @ r
             z = np.fft.irfft2(np.fft.rfft2(full.reshape(N, N)) * inv_sym, s=(N, N)).ravel()[mask]
             rn = r[near]
             for _ in range(sweeps):
@@ -233,6 +249,49 @@ class Discretization:
             return z
 
         return apply
+
+    def _kelvin_image(self, r0=0.5):
+        """Grid nodes x of U with |x| > r0 and the sparse map r -> -|x|^-4 chi(|x|) r(x/|x|^2).
+
+        r(x/|x|^2) is bilinear interpolation from the four grid nodes around the image
+        point, the weights renormalised over those that lie in Ω (at least one does:
+        the cell contains the image point, which lies outside the convex hole), and
+        zero for nodes on the circle, whose image is the node itself.
+        chi(t) = s^2 (3 - 2 s), s = (t - r0)/(1 - r0).  For r0 >= 0.5 the images stay
+        in the disk of radius 2, inside the square (no periodic wrap).
+        """
+        if not 0.5 <= r0 < 1.0:
+            raise ValueError(f"r0={r0} must lie in [0.5, 1)")
+        N, h = self.N, self.h
+        box = np.arange(int(np.floor(1.0 / h)) + 2)         # grid indices of |x_k| <= 1 + h
+        box = np.unique(np.concatenate([N // 2 - box, N // 2 + box]) % N)
+        gi, gj = (a.ravel() for a in np.meshgrid(box, box, indexing="ij"))
+        X1, X2 = -2.0 + h * gi, -2.0 + h * gj
+        R = np.hypot(X1, X2)
+        g = gi * N + gj
+        sel = ~self.mask[g] & (R > r0)
+        hole, X1, X2, rr = g[sel], X1[sel], X2[sel], R[sel]
+        order = np.argsort(hole)
+        hole, X1, X2, rr = hole[order], X1[order], X2[order], rr[order]
+        g1 = (X1 / rr**2 + 2.0) / h
+        g2 = (X2 / rr**2 + 2.0) / h
+        i1, i2 = np.floor(g1).astype(np.int64), np.floor(g2).astype(np.int64)
+        t1, t2 = g1 - i1, g2 - i2
+        rows, cols, vals = [], [], []
+        for a, wa in ((0, 1.0 - t1), (1, t1)):
+            for b, wb in ((0, 1.0 - t2), (1, t2)):
+                c = self.pos[((i1 + a) % N) * N + (i2 + b) % N]
+                ok = c >= 0
+                rows.append(np.flatnonzero(ok))
+                cols.append(c[ok])
+                vals.append((wa * wb)[ok])
+        Q = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                          shape=(hole.size, self.idx.size))
+        wsum = np.asarray(Q.sum(axis=1)).ravel()   # 0 only for nodes on the circle (image 0)
+        s = np.clip((rr - r0) / (1.0 - r0), 0.0, 1.0)
+        scale = -s * s * (3.0 - 2.0 * s) * rr**-4.0 / np.where(wsum > 0.0, wsum, np.inf)
+        Q = sp.diags(scale) @ Q
+        return hole, Q.tocsr()
 
     def _amg_preconditioner(self):
         """AMG V-cycle for -Delta_h (5-point, zero at nodes of U) plus the extra diagonal of the rows."""
@@ -258,7 +317,7 @@ class Discretization:
         ml = pyamg.smoothed_aggregation_solver(P, symmetry="symmetric", max_coarse=500)
         return ml.aspreconditioner(cycle="V")
 
-    def solve(self, f, rtol=1e-10, restart=60, maxiter=2000, precond="fft"):
+    def solve(self, f, rtol=1e-10, restart=60, maxiter=2000, precond="image"):
         """Right-preconditioned GMRES for A u = f (f at the nodes of Ω); returns u.
 
         Stops when the true residual ||f - A u|| <= rtol ||f||.  ``info`` gets
