@@ -56,3 +56,42 @@ def test_2d_amg_option_agrees():
     assert np.abs(u - ua).max() < 1e-8 * np.abs(u).max()
     with pytest.raises(ValueError, match="kind"):
         D.preconditioner("jacobi")
+
+
+@pytest.mark.parametrize("method", ["proposed", "morris", "constant"])
+def test_2d_image_preconditioner_equals_direct_solve_to_gmres_tolerance(method):
+    """The default (Kelvin image) preconditioner's solution is the direct one to what rtol allows.
+
+    ||u - u_direct|| <= ||A^-1|| ||f - A u|| <= ||A^-1|| rtol ||f|| (2-norms); ||A^-1|| by
+    inverse iteration with the LU (a lower bound, hence the factor 2).
+    """
+    import scipy.sparse.linalg as spla
+
+    rtol = 1e-10
+    D = Discretization(method, 0.4, 40)
+    f = mf.source(D.x[:, 0], D.x[:, 1])
+    u = D.solve(f, rtol=rtol)
+    assert D.info["precond"] == "image"
+    A = sparse_matrix(D).tocsc()
+    lu = spla.splu(A)
+    ub = lu.solve(f)
+    assert np.linalg.norm(f - A @ u) <= rtol * np.linalg.norm(f)
+    v = np.random.default_rng(0).standard_normal(f.size)
+    for _ in range(30):                      # ||A^-1||_2^2: power iteration on (A^T A)^-1
+        v = lu.solve(lu.solve(v / np.linalg.norm(v)), trans="T")
+    inv_norm = np.sqrt(np.linalg.norm(v))
+    assert np.linalg.norm(u - ub) <= 2.0 * inv_norm * rtol * np.linalg.norm(f)
+
+
+@pytest.mark.parametrize("method", ["proposed", "morris", "constant"])
+def test_2d_image_preconditioner_iterations_do_not_grow_with_the_mesh(method):
+    """Halving delta and h (h = delta/4): at most one more iteration with the Kelvin image
+    preconditioner, and at most 10 at delta = 0.1 (the zero extension, "fft", needs 10-11
+    at delta = 0.2 and 13-14 at delta = 0.1 on these grids)."""
+    its = {}
+    for delta, N in ((0.2, 80), (0.1, 160)):
+        D = Discretization(method, delta, N)
+        D.solve(mf.source(D.x[:, 0], D.x[:, 1]))
+        its[delta] = D.info["iterations"]
+    assert its[0.1] <= its[0.2] + 1, its
+    assert its[0.1] <= 10, its
