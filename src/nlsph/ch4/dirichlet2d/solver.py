@@ -214,8 +214,9 @@ class Discretization:
         default).
         Bulk rows of A equal the periodic stencil, so A M = I except on the near-hole
         rows, whichever extension is used.  With the zero extension the near-hole block
-        of A M has outlying eigenvalues about 1 + 0.1/(j delta) for the angular modes
-        cos(j theta), sin(j theta) (delta = 0.1, 0.05), so the iterations grow as delta
+        of A M has real outlying eigenvalues for the angular modes cos(j theta),
+        sin(j theta), with lambda_j - 1 falling like 1/j and doubling when delta halves
+        (up to 2.5 at delta = 0.1, 4.2 at delta = 0.05), so the iterations grow as delta
         shrinks (13, 17, 22 at delta = 0.1, 0.05, 0.025, h = delta/8); the odd image
         makes the periodic inverse nearly vanish on the circle, as the Dirichlet
         solution does, and the iterations stay at 9-12.  The Jacobi sweeps carry
