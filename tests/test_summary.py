@@ -130,3 +130,26 @@ def test_repository_readme_matches_archive():
     """The README's generated blocks agree with the archived results."""
     out = run_script("--readme", REPO / "README.md", "--results", REPO / "results", "--check")
     assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_inline_values_are_recomputed(results):
+    """A number quoted in prose is replaced by what the results give, wherever it sits."""
+    summary.write_summary(results)
+    text = ("order <!--v f(order(\"demo_rates\", \"method=proposed\"), \".2f\") -->9.99<!--/v--> and "
+            "<!--v orders(\"demo_rates\", \"kernel=constant, method!=proposed\", fit=\"finest3\") -->x<!--/v-->, "
+            "error <!--v f(at(\"demo_rates\", \"method == 'proposed'\"), \".3g\") -->0<!--/v--> "
+            "<!--v seq(nc(\"demo_rates\").error, \"g\", \", \") -->?<!--/v-->")
+    new = summary.update_blocks(text, results)
+    plain = summary.INLINE_RE.sub(lambda m: m["body"], new)
+    assert plain == "order 2.00 and 1.00, error 0.00187 0.2, 0.1, 0.05, 0.025"
+    assert summary.update_blocks(new, results) == new            # idempotent
+
+
+def test_inline_value_errors_name_the_expression(results):
+    summary.write_summary(results)
+    with pytest.raises(ValueError, match=r"order\(\"demo_rates\"\).*2 summary rows"):
+        summary.update_blocks("<!--v order(\"demo_rates\") -->1<!--/v-->", results)
+    with pytest.raises(ValueError, match="no summary row"):
+        summary.update_blocks("<!--v orders(\"nope\") -->1<!--/v-->", results)
+    with pytest.raises(ValueError, match="unmatched inline-value markers"):
+        summary.update_blocks("<!--v orders(\"demo_rates\") -->1", results)
