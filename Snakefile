@@ -2,6 +2,7 @@
 # rate table from config/config.yaml; `--configfile FILE` runs FILE instead (the whole
 # configuration, e.g. config/quick.yaml); `snakemake -j2 chapter_ch3` builds one chapter.
 # The rules are generated from the registries in src/nlsph/<chapter>/registry.py.
+import os
 import sys
 from pathlib import Path
 
@@ -33,3 +34,32 @@ for _block, _targets in TARGETS.items():
             f"chapter_{_block}"
         input:
             _targets,
+
+
+# Local runs hand each job to a warm process that forks it (nlsph.jobserver): the same
+# code, without ~1 s of interpreter and library start-up per job. NLSPH_JOBSERVER=0
+# turns it off; cluster executors never use it.
+onstart:
+    from nlsph import jobserver
+
+    if (
+        workflow.executor_plugin.name == "local"
+        and os.environ.get(jobserver.ENV) != "0"
+    ):
+        _sock = jobserver.start(
+            os.getcwd(), str(REPO / "src"), ".snakemake/log/nlsph-jobserver.log"
+        )
+        if _sock:
+            os.environ[jobserver.ENV] = _sock
+
+
+onsuccess:
+    from nlsph import jobserver
+
+    jobserver.stop(os.environ.get(jobserver.ENV))
+
+
+onerror:
+    from nlsph import jobserver
+
+    jobserver.stop(os.environ.get(jobserver.ENV))

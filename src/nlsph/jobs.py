@@ -15,7 +15,8 @@ later parse knows the outputs are what this code and config produce
 (:mod:`nlsph.freshness`).  The stamp file also records where the job's time went
 (``timing``: ``startup_s`` from the process' start to the first line of work, i.e.
 interpreter, imports and the job's own module; ``inputs_s``; ``compute_s``;
-``write_s``), which is how the per-job overhead is measured (README, job times).
+``write_s``, and the process' ``cpu_s`` and ``max_rss_mb``), which is how the per-job
+overhead is measured (README, job times).
 """
 
 from __future__ import annotations
@@ -53,9 +54,16 @@ def _process_age() -> float:
 class _Clock:
     """Phases of a job: each :meth:`lap` books the time since the previous one."""
 
-    def __init__(self):
+    def __init__(self, startup_offset: float = 0.0):
         self.t = time.perf_counter()
-        self.phases = {"startup_s": _process_age()}
+        self.phases = {"startup_s": startup_offset + _process_age()}
+
+    def resources(self) -> dict:
+        """CPU seconds and peak resident memory of this process (the job's own)."""
+        import resource
+
+        return {"cpu_s": time.process_time(),
+                "max_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
 
     def lap(self, phase: str) -> None:
         now = time.perf_counter()
@@ -73,9 +81,10 @@ def resolve(function: str):
     return getattr(importlib.import_module(mod), fn)
 
 
-def execute(spec: dict) -> None:
-    """Run one job described by ``spec`` (see the module docstring)."""
-    clock = _Clock()
+def execute(spec: dict, startup_offset: float = 0.0) -> None:
+    """Run one job described by ``spec`` (see the module docstring); ``startup_offset``
+    is start-up time spent before this process existed (a job server's client)."""
+    clock = _Clock(startup_offset)
     role, outs = spec["role"], spec["outputs"]
     log = logging.getLogger("nlsph.jobs")
     log.info("job %s (%s) start", spec["rule"] + (f" [{spec['level']}]" if spec.get("level") else ""), role)
@@ -134,17 +143,25 @@ def execute(spec: dict) -> None:
     else:
         raise ValueError(f"unknown job role {role!r}")
     clock.lap("write_s")
-    timing = {k: round(v, 4) for k, v in clock.phases.items()}
+    timing = {k: round(v, 4) for k, v in (clock.phases | clock.resources()).items()}
     write_stamp(spec["stamp_file"], spec["stamp"], list(outs.values()), timing=timing)
     log.info("wrote %s", ", ".join(outs.values()))
     log.info("timing %s", " ".join(f"{k}={v:.3f}" for k, v in timing.items()))
 
 
-def main(argv=None) -> None:
-    argv = sys.argv[1:] if argv is None else argv
+def main(argv=None, startup_offset: float = 0.0) -> None:
+    """Run the job ``argv[0]``: in a local run's job server if there is one
+    (:mod:`nlsph.jobserver`, same result, no start-up cost), else in this process."""
+    if argv is None:
+        argv = sys.argv[1:]
+        from . import jobserver
+
+        code = jobserver.delegate(sys.argv)
+        if code is not None:
+            sys.exit(code)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(levelname)s %(message)s")
-    execute(json.loads(argv[0]))
+    execute(json.loads(argv[0]), startup_offset=startup_offset)
 
 
 if __name__ == "__main__":

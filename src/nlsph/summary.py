@@ -20,6 +20,7 @@ The README quotes results only through generated text, rewritten by
 from __future__ import annotations
 
 import argparse
+import json
 import re
 import sys
 from pathlib import Path
@@ -323,8 +324,17 @@ def _csv_block(path: Path, columns=None) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _kind(rule: str, level: bool) -> str:
+    return ("figure" if rule.startswith(("fig", "figure_")) else
+            "table" if rule.startswith("table_") else
+            "summary" if rule in ("summary", "manifest") or rule.startswith("benchmark_") else
+            "experiment level" if level else "experiment")
+
+
 def _job_times_block(results: Path) -> str:
-    """Snakemake ``benchmark:`` files summed per rule family: jobs, total and median job time."""
+    """Per rule family: jobs, total and median job time (Snakemake ``benchmark:`` files),
+    and the median phases each job recorded in its stamp (start-up = interpreter,
+    imports and the job's module; compute = the job's own work)."""
     rows = []
     for tsv in sorted((results / "benchmarks").rglob("*.tsv")):
         try:
@@ -333,19 +343,28 @@ def _job_times_block(results: Path) -> str:
             continue
         rel = tsv.relative_to(results / "benchmarks")
         rule = rel.parts[0] if len(rel.parts) > 1 else rel.stem
-        kind = ("figure" if rule.startswith(("fig", "figure_")) else
-                "table" if rule.startswith("table_") else
-                "summary" if rule in ("summary", "manifest") or rule.startswith("benchmark_") else
-                "experiment level" if len(rel.parts) > 1 else "experiment")
-        rows.append((kind, rule, t))
+        rows.append((_kind(rule, len(rel.parts) > 1), rule, t))
     if not rows:
         return "(no benchmark files)\n"
+    phases = []
+    for js in sorted((results / "stamps").rglob("*.json")):
+        try:
+            timing = json.loads(js.read_text()).get("timing")
+        except (OSError, ValueError):
+            continue
+        if timing:
+            rel = js.relative_to(results / "stamps")
+            phases.append({"kind": _kind(rel.parts[0], len(rel.parts) > 1), **timing})
+    ph = pd.DataFrame(phases)
     df = pd.DataFrame(rows, columns=["kind", "rule", "s"])
-    lines = ["| kind | jobs | total job time (s) | median (s) | max (s) |", "|---|---|---|---|---|"]
+    lines = ["| kind | jobs | total job time (s) | median (s) | max (s) | median start-up (s) "
+             "| median compute (s) |", "|---|---|---|---|---|---|---|"]
     for kind, g in df.groupby("kind"):
-        lines.append(f"| {kind} | {len(g)} | {g.s.sum():.1f} | {g.s.median():.2f} | {g.s.max():.1f} |")
+        p = ph[ph["kind"] == kind] if len(ph) else ph
+        med = (lambda c: _f(p[c].median(), ".2f") if len(p) and c in p else "-")
+        lines.append(f"| {kind} | {len(g)} | {g.s.sum():.1f} | {g.s.median():.2f} | {g.s.max():.1f} "
+                     f"| {med('startup_s')} | {med('compute_s')} |")
     return "\n".join(lines) + "\n"
-
 
 
 INLINE_RE = re.compile(r"(<!--v (?P<expr>.+?) -->)(?P<body>[^<]*?)(<!--/v-->)")

@@ -1,0 +1,317 @@
+"""A local job server: a warm process that forks one child per pipeline job.
+
+Every pipeline job is ``python -m nlsph.jobs '<spec>'``.  Started fresh, each pays
+about 0.6–1.0 s of CPU before its first line of work: the interpreter, NumPy, SciPy,
+pandas, xarray, netCDF4, numba, matplotlib.  With ~140 jobs that is most of the quick
+configuration's time.  In a local run (``snakemake -j2``) the Snakefile starts this
+server once (``onstart``); it imports those *third-party* libraries and waits on a
+Unix socket.  ``python -m nlsph.jobs`` then only connects, hands over its command
+line, environment, working directory and its stdout/stderr file descriptors, and
+waits; the server forks a child that runs the job exactly as the fresh process would
+(same ``nlsph.jobs.execute``, output written through the same stderr, exit status
+passed back).  A fork costs milliseconds.
+
+What keeps this equivalent to a fresh process:
+
+* No ``nlsph`` module (other than this one and the package's empty ``__init__``) is
+  imported by the server, so every job imports the project's code from disk when it
+  runs: an edit during a run is seen by the next job, as before.
+* Only jobs whose thread variables are all 1 are served (the server runs with one
+  BLAS/OpenMP/numba thread); a job that declares more threads runs in its own process.
+* The child gets the client's environment (numba's configuration is re-read from it:
+  ``NUMBA_CACHE_DIR``), working directory, ``sys.argv`` (so the files' ``history``
+  names the real command), fresh random seeds and default signal handlers.  If the client dies (Snakemake cancels a job), the child is killed.
+* The socket is specific to the interpreter, ``PYTHONPATH`` and working directory
+  (:func:`socket_path`), so another checkout or environment never reaches it.
+* Any failure to reach the server makes the client run the job itself.
+
+Measured by the job's stamp (``timing``): ``startup_s`` then covers the client's
+start-up plus the fork; ``cpu_s`` and ``max_rss_mb`` are the child's.  Snakemake's
+``benchmark:`` files keep the job's wall time (``s``), but their CPU and memory
+columns see only the thin client: read the stamps for those.
+
+Disable with ``NLSPH_JOBSERVER=0`` (environment) for a run.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import select
+import signal
+import socket
+import struct
+import sys
+import time
+import traceback
+
+#: the environment variable naming the socket for the jobs (set by the Snakefile)
+ENV = "NLSPH_JOBSERVER"
+THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+#: third-party modules the server imports before it forks (never nlsph's own)
+PRELOAD = ("numpy", "scipy.sparse", "scipy.sparse.linalg", "scipy.linalg", "scipy.special",
+           "scipy.fft", "scipy.spatial", "scipy.integrate", "scipy.interpolate", "pandas",
+           "xarray", "netCDF4", "yaml", "numba", "matplotlib")
+_MAX_MSG = 1 << 22
+
+
+def socket_path(cwd: str | None = None, pythonpath: str | None = None) -> str:
+    """The socket of the server for this interpreter, ``PYTHONPATH`` and directory.
+
+    Under ``$XDG_RUNTIME_DIR`` or ``/tmp`` (a Unix socket path must be short), named by
+    a hash of what a job's imports depend on.
+    """
+    cwd = os.path.realpath(cwd or os.getcwd())
+    pythonpath = os.environ.get("PYTHONPATH", "") if pythonpath is None else pythonpath
+    key = hashlib.sha256("\0".join((sys.executable, pythonpath, cwd)).encode()).hexdigest()[:16]
+    base = os.environ.get("XDG_RUNTIME_DIR") or "/tmp"
+    return os.path.join(base, f"nlsph-jobs-{os.getuid()}-{key}.sock")
+
+
+# ----------------------------------------------------------------------------- client
+def _process_age() -> float:
+    try:
+        with open("/proc/self/stat") as fh:
+            start_ticks = float(fh.read().rpartition(")")[2].split()[19])
+        with open("/proc/uptime") as fh:
+            return max(0.0, float(fh.read().split()[0]) - start_ticks / os.sysconf("SC_CLK_TCK"))
+    except (OSError, ValueError, IndexError):
+        return 0.0
+
+
+def servable() -> bool:
+    """Whether this process' job may be handed to the server (one thread, enabled)."""
+    path = os.environ.get(ENV, "")
+    if path in ("", "0"):
+        return False
+    return all(os.environ.get(v, "1") == "1" for v in THREAD_VARS)
+
+
+def delegate(argv: list[str]) -> int | None:
+    """Run the job ``argv`` in the server; its exit status, or None if not served."""
+    path = os.environ.get(ENV, "")
+    if not servable() or not os.path.exists(path):
+        return None
+    msg = json.dumps({"argv": argv, "env": dict(os.environ), "cwd": os.getcwd(),
+                      "client_age_s": _process_age()}).encode()
+    try:
+        sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        sock.connect(path)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        socket.send_fds(sock, [struct.pack("!I", len(msg)) + msg], [1, 2])
+    except OSError:
+        return None                      # no server (any more): run the job here
+    with sock:
+        data = b""
+        while len(data) < 4:
+            chunk = sock.recv(4 - len(data))
+            if not chunk:                # the server went away mid-job
+                print("nlsph.jobserver: the job server closed the connection", file=sys.stderr)
+                return 1
+            data += chunk
+    return struct.unpack("!i", data)[0]
+
+
+# ----------------------------------------------------------------------------- server
+def _recv(conn) -> tuple[dict, list[int]]:
+    head, fds, _flags, _addr = socket.recv_fds(conn, 4 + _MAX_MSG, 2)
+    n = struct.unpack("!I", head[:4])[0]
+    body = head[4:]
+    while len(body) < n:
+        chunk = conn.recv(n - len(body))
+        if not chunk:
+            raise OSError("short request")
+        body += chunk
+    return json.loads(body), list(fds)
+
+
+def _child(req: dict, fds: list[int], closing) -> None:
+    """In the forked child: become the job's process and run it (never returns)."""
+    code = 1
+    try:
+        for s in closing:
+            s.close()
+        for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGCHLD, signal.SIGHUP):
+            signal.signal(sig, signal.SIG_DFL)
+        os.dup2(fds[0], 1)
+        os.dup2(fds[1], 2)
+        for fd in fds:
+            os.close(fd)
+        os.chdir(req["cwd"])
+        os.environ.clear()
+        os.environ.update(req["env"])
+        os.environ.pop(ENV, None)        # a job never delegates further
+        sys.argv = list(req["argv"])
+        import random
+
+        import numpy as np
+
+        random.seed()
+        np.random.seed()
+        if "numba" in sys.modules:       # its config (NUMBA_CACHE_DIR, ...) is read at import
+            sys.modules["numba"].core.config.reload_config()
+        from . import jobs
+
+        jobs.main(sys.argv[1:], startup_offset=float(req.get("client_age_s", 0.0)))
+        code = 0
+    except SystemExit as exc:
+        code = exc.code if isinstance(exc.code, int) else 1
+    except BaseException:  # noqa: BLE001 -- reported like an uncaught exception
+        traceback.print_exc()
+        code = 1
+    finally:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        finally:
+            os._exit(code)
+
+
+def _preload() -> None:
+    import importlib
+
+    for name in PRELOAD:
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            pass
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot  # noqa: F401  (its font cache, too)
+        import xarray
+
+        xarray.backends.list_engines()
+    except ImportError:
+        pass
+
+
+def serve(path: str, parent: int, idle: float = 600.0) -> None:
+    """Accept jobs on ``path`` until ``parent`` exits or nothing happened for ``idle`` s."""
+    for v in THREAD_VARS:
+        os.environ[v] = "1"
+    _preload()
+    if os.path.exists(path):
+        os.unlink(path)
+    listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    old = os.umask(0o077)
+    try:
+        listener.bind(path)
+    finally:
+        os.umask(old)
+    listener.listen(64)
+    running: dict[int, socket.socket] = {}          # child pid -> its client connection
+    stop = []
+    signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
+    last = time.monotonic()
+    try:
+        while not stop:
+            readable, _, _ = select.select([listener, *running.values()], [], [], 0.02)
+            for s in readable:
+                if s is listener:
+                    conn, _ = listener.accept()
+                    try:
+                        req, fds = _recv(conn)
+                    except (OSError, ValueError):
+                        conn.close()
+                        continue
+                    pid = os.fork()
+                    if pid == 0:
+                        _child(req, fds, [listener, conn, *running.values()])
+                    for fd in fds:
+                        os.close(fd)
+                    running[pid] = conn
+                else:                                   # a client hung up early: cancel
+                    for pid, conn in list(running.items()):
+                        if conn is s and not conn.recv(1, socket.MSG_PEEK):
+                            _kill(pid)
+            for pid, conn in list(running.items()):
+                done, status = os.waitpid(pid, os.WNOHANG)
+                if done:
+                    code = os.waitstatus_to_exitcode(status)
+                    try:
+                        conn.sendall(struct.pack("!i", code if code >= 0 else 128 - code))
+                    except OSError:
+                        pass
+                    conn.close()
+                    del running[pid]
+            if running:
+                last = time.monotonic()
+            elif time.monotonic() - last > idle or not _alive(parent):
+                break
+    finally:
+        listener.close()
+        if os.path.exists(path):
+            os.unlink(path)
+        for pid in running:
+            _kill(pid)
+
+
+def _kill(pid: int) -> None:
+    try:
+        os.kill(pid, signal.SIGTERM)
+    except ProcessLookupError:
+        pass
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+        return True
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+
+
+def start(cwd: str, pythonpath: str, log: str, idle: float = 600.0) -> str | None:
+    """Start a server for jobs run in ``cwd`` with ``pythonpath`` (from the Snakefile);
+    its socket path, or None if it did not come up within 30 s (jobs then start fresh)."""
+    import subprocess
+
+    path = socket_path(cwd, pythonpath)
+    env = dict(os.environ, PYTHONPATH=pythonpath, **{v: "1" for v in THREAD_VARS})
+    os.makedirs(os.path.dirname(log) or ".", exist_ok=True)
+    with open(log, "ab") as fh:
+        subprocess.Popen([sys.executable, "-m", "nlsph.jobserver", path, str(os.getpid()), str(idle)],
+                         cwd=cwd, env=env, stdin=subprocess.DEVNULL, stdout=fh, stderr=fh,
+                         start_new_session=True)
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 30:
+        if os.path.exists(path):
+            return path
+        time.sleep(0.05)
+    return None
+
+
+def stop(path: str | None) -> None:
+    """Ask the server on ``path`` to exit (it also exits when Snakemake does)."""
+    if not path or not os.path.exists(path):
+        return
+    try:
+        with open(f"{path}.pid") as fh:
+            os.kill(int(fh.read()), signal.SIGTERM)
+    except (OSError, ValueError):
+        pass
+
+
+def main(argv=None) -> None:
+    argv = sys.argv[1:] if argv is None else argv
+    path, parent = argv[0], int(argv[1])
+    idle = float(argv[2]) if len(argv) > 2 else 600.0
+    with open(f"{path}.pid", "w") as fh:
+        fh.write(str(os.getpid()))
+    try:
+        serve(path, parent, idle)
+    finally:
+        try:
+            os.unlink(f"{path}.pid")
+        except OSError:
+            pass
+
+
+if __name__ == "__main__":
+    main()

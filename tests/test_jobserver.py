@@ -1,0 +1,122 @@
+"""The local job server (nlsph.jobserver): a served job behaves like a fresh process."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from nlsph import jobserver
+
+REPO = Path(__file__).resolve().parents[1]
+
+HELPER = '''
+import os, sys, time
+from pathlib import Path
+
+def ok(inputs, output):
+    print("hello from", os.getpid(), file=sys.stderr)
+    Path(output).write_text(os.environ["MARK"] + " " + " ".join(sys.argv[1:2])[:9] + " "
+                            + str("nlsph.ch2" in sys.modules))
+
+def boom(inputs, output):
+    raise RuntimeError("deliberate failure")
+
+def sleepy(inputs, output):
+    Path(output + ".started").write_text(str(os.getpid()))
+    time.sleep(60)
+'''
+
+
+@pytest.fixture
+def server(tmp_path):
+    (tmp_path / "helper_mod.py").write_text(HELPER)
+    pythonpath = f"{REPO / 'src'}{os.pathsep}{tmp_path}"
+    path = jobserver.start(str(tmp_path), pythonpath, str(tmp_path / "server.log"), idle=60)
+    assert path and os.path.exists(path)
+    yield tmp_path, path, pythonpath
+    jobserver.stop(path)
+    for _ in range(100):
+        if not os.path.exists(path):
+            break
+        time.sleep(0.05)
+    assert not os.path.exists(path), "the server did not exit on stop()"
+
+
+def run_job(tmp_path, path, pythonpath, function, name, **env):
+    spec = {"role": "summary", "function": f"helper_mod:{function}", "inputs": [],
+            "outputs": {"out": name}, "stamp": "s", "stamp_file": f"{name}.json", "rule": name}
+    environ = dict(os.environ, PYTHONPATH=pythonpath, MARK="m1", **env)
+    environ[jobserver.ENV] = path
+    for v in jobserver.THREAD_VARS:
+        environ.setdefault(v, "1")
+    with open(tmp_path / f"{name}.log", "w") as err:
+        return subprocess.Popen([sys.executable, "-m", "nlsph.jobs", json.dumps(spec)],
+                                cwd=tmp_path, env=environ, stderr=err)
+
+
+def test_served_job_runs_in_a_fork_with_the_clients_environment(server):
+    tmp_path, path, pythonpath = server
+    proc = run_job(tmp_path, path, pythonpath, "ok", "a.txt")
+    assert proc.wait(30) == 0
+    mark, argv, has_ch2 = (tmp_path / "a.txt").read_text().split()
+    assert mark == "m1" and argv == '{"role":'           # environment and sys.argv passed
+    assert has_ch2 == "False"                             # project code is not preloaded
+    log = (tmp_path / "a.txt.log").read_text()
+    served_pid = int(log.split("hello from ")[1].split()[0])
+    assert served_pid != proc.pid                          # it ran in the server's child
+    stamp = json.loads((tmp_path / "a.txt.json").read_text())
+    assert stamp["stamp"] == "s" and stamp["timing"]["startup_s"] < 1.0
+
+
+def test_failure_propagates_and_leaves_no_stamp(server):
+    tmp_path, path, pythonpath = server
+    proc = run_job(tmp_path, path, pythonpath, "boom", "b.txt")
+    assert proc.wait(30) == 1
+    assert "deliberate failure" in (tmp_path / "b.txt.log").read_text()
+    assert not (tmp_path / "b.txt.json").exists()
+
+
+def test_cancelled_client_kills_its_job(server):
+    tmp_path, path, pythonpath = server
+    proc = run_job(tmp_path, path, pythonpath, "sleepy", "c.txt")
+    started = tmp_path / "c.txt.started"
+    for _ in range(200):
+        if started.exists() and started.read_text():
+            break
+        time.sleep(0.05)
+    child = int(started.read_text())
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(10)
+    for _ in range(100):
+        try:
+            os.kill(child, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.05)
+    else:
+        pytest.fail("the served job survived its cancelled client")
+
+
+def test_multithreaded_jobs_and_missing_servers_run_locally(tmp_path, monkeypatch):
+    monkeypatch.setenv(jobserver.ENV, str(tmp_path / "nope.sock"))
+    monkeypatch.setenv("OMP_NUM_THREADS", "1")
+    assert jobserver.servable() and jobserver.delegate(["x", "{}"]) is None   # no server
+    monkeypatch.setenv("OMP_NUM_THREADS", "2")
+    assert not jobserver.servable()
+    monkeypatch.setenv("OMP_NUM_THREADS", "1")
+    monkeypatch.setenv(jobserver.ENV, "0")
+    assert not jobserver.servable()
+
+
+def test_socket_is_specific_to_checkout_and_environment(tmp_path):
+    a = jobserver.socket_path(str(tmp_path), "/x/src")
+    assert a == jobserver.socket_path(str(tmp_path), "/x/src")
+    assert a != jobserver.socket_path(str(tmp_path), "/y/src")
+    assert a != jobserver.socket_path(str(tmp_path / "sub"), "/x/src")
