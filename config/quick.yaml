@@ -215,6 +215,7 @@ ch4_2d:
     methods: [proposed, morris, constant]
     repeats: 3
     baseline_max_unknowns: 5000
+    baseline_repeats: 1
   dirichlet_particles_2d:
     kernel: linear
     methods: [proposed, proposed_volfrac, constant, morris, morris_capped, morris_radial]
