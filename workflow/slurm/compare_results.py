@@ -5,10 +5,12 @@
 Every netCDF file under <run>/results must exist in both runs with the same data
 variables, coordinates, dimensions and values (NaN equals NaN; exact by default,
 ``--rtol`` to allow round-off). Provenance that legitimately differs between two runs
-is ignored: the attributes in PROVENANCE_ATTRS and the timing/memory data variables
-(names ending in ``_s``, the project's convention for seconds, or starting with
-``peak_rss``). Every other attribute must match as well. Exit status 1 and a table
-of the differences when anything disagrees, 0 otherwise.
+is ignored: the attributes in PROVENANCE_ATTRS, and the values of the timing/memory
+variables (see :func:`is_timing`): wall times and peak memory of the run, and
+quantities computed from them. Of those only the dimensions, shape and where they
+are NaN (e.g. a baseline not run) are compared. Every other attribute must match as
+well. Exit status 1 and a table of the differences when anything disagrees, 0
+otherwise.
 """
 from __future__ import annotations
 
@@ -26,7 +28,20 @@ PROVENANCE_ATTRS = {
     "wall_time_s", "host_cpus", "hostname", "git_commit", "git_dirty",
     "package_versions", "code_hash", "command",
 }
-TIMING_VAR = re.compile(r"(_s$|^peak_rss)")
+# Timing and memory of the run, by the project's conventions: names ending in ``_s``
+# (seconds: time_s, assemble_s, baseline_spread_s, ...) or starting with ``peak_rss``;
+# variables whose units are a unit of time (the models' time is nondimensional, units
+# "1", so "s"/"ns" is always wall time: run_time, ns_per_interaction, time_solve,
+# level_time, ...); and ratios of wall times.
+TIMING_NAME = re.compile(r"(_s$|^peak_rss)")
+TIME_UNITS = {"s", "ms", "us", "ns", "seconds"}
+FROM_WALL_TIMES = {"speedup_over_baseline"}   # baseline_time_s / time_s
+
+
+def is_timing(name: str, var) -> bool:
+    """Whether ``var`` measures the run (wall time, memory) rather than the result."""
+    return (bool(TIMING_NAME.search(name)) or name in FROM_WALL_TIMES
+            or str(var.attrs.get("units", "")).strip() in TIME_UNITS)
 
 
 def _same_attr(a, b) -> bool:
@@ -65,8 +80,18 @@ def _value_diff(name: str, a: xr.DataArray, b: xr.DataArray, rtol: float) -> str
     return None
 
 
+def _shape_diff(name: str, a, b) -> str | None:
+    """Timing variables: same dimensions, shape and NaN pattern; values not compared."""
+    if a.dims != b.dims or a.shape != b.shape:
+        return f"{name}: dims/shape {a.dims}{a.shape} != {b.dims}{b.shape}"
+    x, y = np.asarray(a.values), np.asarray(b.values)
+    if x.dtype.kind in "fc" and not np.array_equal(np.isnan(x), np.isnan(y)):
+        return f"{name}: NaN in different places"
+    return None
+
+
 def compare_file(fa: Path, fb: Path, rtol: float) -> tuple[list[str], list[str], int]:
-    """(differences, skipped timing variables, number of variables compared)."""
+    """(differences, timing variables (values not compared), number of variables compared)."""
     diffs, skipped = [], []
     with xr.open_dataset(fa, decode_times=False) as a, xr.open_dataset(fb, decode_times=False) as b:
         a, b = a.load(), b.load()
@@ -78,8 +103,11 @@ def compare_file(fa: Path, fb: Path, rtol: float) -> tuple[list[str], list[str],
             diffs.append(f"{name}: only in {'first' if name in names_a else 'second'} run")
         compared = 0
         for name in sorted(names_a & names_b):
-            if TIMING_VAR.search(name):
+            if is_timing(name, a[name]) or is_timing(name, b[name]):
                 skipped.append(name)
+                msg = _shape_diff(name, a[name].variable, b[name].variable)
+                if msg:
+                    diffs.append(msg)
                 continue
             msg = _value_diff(name, a[name].variable, b[name].variable, rtol)
             if msg:
@@ -104,11 +132,12 @@ def main(argv=None) -> int:
         return 1
     for f in sorted(files_a ^ files_b):
         problems[str(f)] = [f"only in {args.first if f in files_a else args.second}"]
-    n_vars = 0
+    n_vars = n_timing = 0
     for f in sorted(files_a & files_b):
         diffs, skipped, compared = compare_file(args.first / f, args.second / f, args.rtol)
         n_vars += compared
-        note = f" (timing variables not compared: {', '.join(skipped)})" if skipped else ""
+        n_timing += len(skipped)
+        note = f" (timing, values not compared: {', '.join(skipped)})" if skipped else ""
         print(f"  {'DIFFERS' if diffs else 'equal  '}  {f}  {compared} variables{note}")
         if diffs:
             problems[str(f)] = diffs
@@ -121,7 +150,8 @@ def main(argv=None) -> int:
         return 1
     tol = "exactly" if not args.rtol else f"to rtol={args.rtol:g}"
     print(f"compare: {len(files_a)} netCDF files, {n_vars} variables and coordinates "
-          f"equal {tol} ({args.first} vs {args.second})")
+          f"equal {tol}; {n_timing} timing/memory variables: same shape and NaN pattern, "
+          f"values not compared ({args.first} vs {args.second})")
     return 0
 
 
