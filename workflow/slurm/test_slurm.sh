@@ -9,13 +9,15 @@
 #     configuration in workflow/slurm/*.conf.in, registers cluster, account and user
 #     with sacctmgr, waits for the node to be idle and for `srun hostname`;
 #  3. runs `snakemake --profile profiles/slurm --configfile config/quick.yaml
-#     --directory build/slurm $TARGETS`, then the same targets locally into
-#     build/slurm-local, and compares every netCDF file (compare_results.py);
+#     --directory build/slurm $TARGETS` (default `all`: the whole quick config), then
+#     the same targets locally into build/slurm-local; checks that both started from
+#     nothing and ran every planned job, and that sacct shows every submitted job
+#     COMPLETED; compares every netCDF file (compare_results.py);
 #  4. stops every daemon it started (trap on EXIT; the PID namespace then takes down
 #     anything left), so nothing keeps running and nothing under /etc changes.
 #
 # Needs root (daemons, apt). Environment knobs:
-#   SLURM_TEST_TARGETS  snakemake targets      (default: chapter_ch3 chapter_ch4_1d)
+#   SLURM_TEST_TARGETS  snakemake targets      (default: all, the whole quick config)
 #   SLURM_TEST_DIR      state, logs, sockets   (default: build/slurm-cluster)
 #   SLURM_TEST_RTOL     comparison tolerance   (default: 0, exact)
 #   SLURM_TEST_ARGS     extra snakemake arguments for the SLURM run, e.g.
@@ -26,7 +28,7 @@ REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 HERE=$REPO/workflow/slurm
 VENV=$REPO/.venv
 RUN=${SLURM_TEST_DIR:-$REPO/build/slurm-cluster}
-TARGETS=${SLURM_TEST_TARGETS:-chapter_ch3 chapter_ch4_1d}
+TARGETS=${SLURM_TEST_TARGETS:-all}
 RTOL=${SLURM_TEST_RTOL:-0}
 EXTRA_ARGS=${SLURM_TEST_ARGS:-}
 CONFIG=config/quick.yaml
@@ -187,27 +189,66 @@ T_UP=$(($(date +%s) - T0))
 echo "cluster up after ${T_UP}s"
 
 # ----------------------------------------------------------------- 3. SLURM vs local
+# Both runs start from nothing: no results/, no stamps (nlsph.freshness finds nothing
+# fresh), no .snakemake/ metadata. So each must run every job of the plan below.
 rm -rf build/slurm build/slurm-local
+
+say "plan: dry run of $TARGETS in the empty build/slurm (resources as they will be submitted)"
+# shellcheck disable=SC2086
+snakemake -n --profile profiles/slurm --configfile "$CONFIG" --directory build/slurm \
+    $TARGETS >"$RUN/log/plan.txt" 2>&1 || die "dry run failed (log: $RUN/log/plan.txt)"
+rm -rf build/slurm                     # the dry run leaves .snakemake/ behind
+n_plan=$(sed -n 's/^total[[:space:]]\+\([0-9]\+\)$/\1/p' "$RUN/log/plan.txt" | tail -1)
+[[ -n $n_plan ]] || die "no job count in the dry run (log: $RUN/log/plan.txt)"
+# A job asking for more than the node has is never scheduled (sbatch refuses it:
+# "Requested node configuration is not available"): refuse before submitting.
+max_mem=$(grep -o 'mem_mb=[0-9]*' "$RUN/log/plan.txt" | cut -d= -f2 | sort -n | tail -1)
+max_thr=$(sed -n 's/^[[:space:]]*threads: \([0-9]\+\)$/\1/p' "$RUN/log/plan.txt" | sort -n | tail -1)
+max_rt=$(grep -o 'runtime=[0-9]*' "$RUN/log/plan.txt" | cut -d= -f2 | sort -n | tail -1)
+max_thr=${max_thr:-1}
+echo "planned: $n_plan jobs; largest request: $max_thr thread(s), ${max_mem} MB, ${max_rt} min" \
+     "(node: $CPUS CPUs, $MEM_MB MB, partition MaxTime=INFINITE)"
+((max_mem <= MEM_MB && max_thr <= CPUS)) \
+    || die "a job requests more than the node has (${max_thr} threads / ${max_mem} MB > $CPUS / $MEM_MB); SLURM would never run it"
+
+# "N of M steps (100%) done": the last progress line of a snakemake log
+steps_done() { sed -n 's/^\([0-9]\+\) of \([0-9]\+\) steps (100%) done$/\1 \2/p' "$1" | tail -1; }
+n_stamps() { find "$1/results/stamps" -name '*.json' 2>/dev/null | wc -l; }
+
 say "snakemake through SLURM: $TARGETS${EXTRA_ARGS:+ ($EXTRA_ARGS)}"
 t=$(date +%s)
 # shellcheck disable=SC2086
 set +e
 snakemake --profile profiles/slurm --configfile "$CONFIG" --directory build/slurm \
     $EXTRA_ARGS $TARGETS 2>&1 | tee "$RUN/log/snakemake-slurm.log" | grep -E --line-buffered \
-    'SLURM run ID|status quer|submitted with SLURM jobid|steps \(|Error in|Exception|WorkflowError|Elapsed'
+    'SLURM run ID|steps \(|Error in|Exception|WorkflowError|Elapsed'
 rc=${PIPESTATUS[0]}
 set -e
 T_SLURM=$(($(date +%s) - t))
 ((rc == 0)) || die "snakemake through SLURM exited $rc (log: $RUN/log/snakemake-slurm.log, job logs: build/slurm/.snakemake/slurm_logs)"
+read -r s_done s_total <<<"$(steps_done "$RUN/log/snakemake-slurm.log")"
+n_sub=$(grep -c 'submitted with SLURM jobid' "$RUN/log/snakemake-slurm.log" || true)
+((s_done == n_plan && s_total == n_plan)) \
+    || die "SLURM run: ${s_done:-?} of ${s_total:-?} steps done, the plan has $n_plan"
+echo "SLURM run: $s_done of $n_plan steps, $n_sub submitted to SLURM" \
+     "($((n_plan - n_sub)) target rule(s) without a command, run by snakemake itself);" \
+     "$(n_stamps build/slurm) job stamps written"
 
 say "accounting database (sacct): jobs of this run"
 RUNID=$(sed -n 's/^SLURM run ID: //p' "$RUN/log/snakemake-slurm.log" | head -1)
-sacct -X --clusters all --name "$RUNID" --starttime now-1days \
-    --format=JobID,Comment%28,Account,Partition,AllocCPUS,ReqMem,State,ExitCode,Elapsed \
-    | tee "$RUN/log/sacct.txt"
-n_done=$(sacct -X -n -P --clusters all --name "$RUNID" --starttime now-1days --format=State | grep -c COMPLETED || true)
-n_all=$(sacct -X -n -P --clusters all --name "$RUNID" --starttime now-1days --format=State | wc -l)
-((n_all > 0 && n_done == n_all)) || die "sacct: $n_done of $n_all jobs COMPLETED"
+SACCT=(sacct -X --clusters all --name "$RUNID" --starttime now-1days)
+"${SACCT[@]}" --format=JobID,Comment%36,Account,Partition,AllocCPUS,ReqMem,Timelimit,State,ExitCode,Elapsed \
+    >"$RUN/log/sacct.txt"
+head -2 "$RUN/log/sacct.txt"
+grep -E 'rule_(dirichlet_2d_level|dirichlet_particles_2d_level|work_precision|manifest|summary)' "$RUN/log/sacct.txt" \
+    | sort -k10,10 -r | head -8
+echo "   ... (all $(($(wc -l <"$RUN/log/sacct.txt") - 2)) rows: $RUN/log/sacct.txt)"
+"${SACCT[@]}" -n -P --format=State | sort | uniq -c | sed 's/^/   state: /'
+"${SACCT[@]}" -n -P --format=ElapsedRaw | awk '{s += $1; if ($1 > m) m = $1} END {printf "   Elapsed: sum %d s, longest %d s\n", s, m}'
+n_done=$("${SACCT[@]}" -n -P --format=State | grep -c '^COMPLETED$' || true)
+n_all=$("${SACCT[@]}" -n -P --format=State | wc -l)
+((n_all == n_sub && n_done == n_all)) \
+    || die "sacct: $n_done of $n_all jobs COMPLETED, $n_sub submitted"
 
 say "the same targets locally (snakemake -j$CPUS)"
 t=$(date +%s)
@@ -215,11 +256,17 @@ t=$(date +%s)
 snakemake -j"$CPUS" --configfile "$CONFIG" --directory build/slurm-local $TARGETS \
     >"$RUN/log/snakemake-local.log" 2>&1 || die "local snakemake failed (log: $RUN/log/snakemake-local.log)"
 T_LOCAL=$(($(date +%s) - t))
+read -r l_done l_total <<<"$(steps_done "$RUN/log/snakemake-local.log")"
+((l_done == n_plan && l_total == n_plan)) \
+    || die "local run: ${l_done:-?} of ${l_total:-?} steps done, the plan has $n_plan"
+(($(n_stamps build/slurm-local) == $(n_stamps build/slurm))) \
+    || die "job stamps: $(n_stamps build/slurm) (SLURM) != $(n_stamps build/slurm-local) (local)"
+echo "local run: $l_done of $n_plan steps; $(n_stamps build/slurm-local) job stamps written"
 
 say "comparing netCDF results (build/slurm vs build/slurm-local)"
 python "$HERE/compare_results.py" build/slurm build/slurm-local --rtol "$RTOL" \
     || die "the SLURM run and the local run disagree (table above)"
 
 say "PASSED: $n_all SLURM jobs COMPLETED in sacct; results equal the local run's"
-printf '   targets: %s\n   cluster start-up %ss, SLURM run %ss, local run %ss, total %ss\n' \
-    "$TARGETS" "$T_UP" "$T_SLURM" "$T_LOCAL" $(($(date +%s) - T0))
+printf '   targets: %s (%s jobs each run)\n   cluster start-up %ss, SLURM run %ss, local run %ss, total %ss\n' \
+    "$TARGETS" "$n_plan" "$T_UP" "$T_SLURM" "$T_LOCAL" $(($(date +%s) - T0))
