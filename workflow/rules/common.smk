@@ -57,8 +57,24 @@ def _spec(by_level):
     return lambda wc: json.dumps(by_level[wc.level].spec)
 
 
+# The scheduler enforces `runtime` as the job's time limit (SLURM: sbatch -t, minutes),
+# and there a job's wall time includes its start-up (the jobstep's Snakemake parse,
+# imports, numba JIT: 20-80 s on a loaded 2-core node), which the registries'
+# estimates (the computation; nlsph.config.check_resources) leave out. A 1-minute
+# estimate made work_precision_ch4_2d end in TIMEOUT under `make test-slurm`.
+RUNTIME_MIN = 10
+
+
+def time_limit(estimate):
+    return max(RUNTIME_MIN, estimate)
+
+
 def _res(by_level, key):
     return lambda wc: by_level[wc.level].resources.get(key, 1)
+
+
+def _runtime(by_level):
+    return lambda wc: time_limit(by_level[wc.level].resources.get("runtime", 1))
 
 
 CAPTION = REPO / "workflow" / "report" / "caption.rst"
@@ -115,7 +131,7 @@ for _rule, _jobs in RULES.items():
             threads: _j.threads
             resources:
                 mem_mb=_j.resources.get("mem_mb", 1000),
-                runtime=_j.resources.get("runtime", 10),
+                runtime=time_limit(_j.resources.get("runtime", 10)),
             params:
                 job=json.dumps(_j.spec),
                 caption=caption(_j),
@@ -142,7 +158,7 @@ for _rule, _jobs in RULES.items():
             threads: _j.threads
             resources:
                 mem_mb=_res(_by, "mem_mb"),
-                runtime=_res(_by, "runtime"),
+                runtime=_runtime(_by),
             params:
                 job=_spec(_by),
             shell:
