@@ -13,7 +13,9 @@ default-resources:
   slurm_partition: "main"
   mem_mb: 4000
   runtime: 30            # minutes (sbatch -t)
-  cpus_per_task: 1
+# No cpus_per_task default: plugin 2.8.0 takes cpus_per_task, when set, over the rule's
+# threads, so a default here would give every multi-threaded rule one CPU. Without it
+# --cpus-per-task is the rule's threads (1 when it declares none).
 # Executor plugin settings (names from the plugin's ExecutorSettings, prefixed slurm-):
 # job states come from the accounting database (sacct); squeue is the fallback for
 # sites without slurmdbd and needs MinJobAge well above the status-check interval.
