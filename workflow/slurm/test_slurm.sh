@@ -245,6 +245,29 @@ grep -E 'rule_(dirichlet_2d_level|dirichlet_particles_2d_level|work_precision|ma
 echo "   ... (all $(($(wc -l <"$RUN/log/sacct.txt") - 2)) rows: $RUN/log/sacct.txt)"
 "${SACCT[@]}" -n -P --format=State | sort | uniq -c | sed 's/^/   state: /'
 "${SACCT[@]}" -n -P --format=ElapsedRaw | awk '{s += $1; if ($1 > m) m = $1} END {printf "   Elapsed: sum %d s, longest %d s\n", s, m}'
+# Memory is not enforced on this cluster (no cgroups; jobacct_gather/linux only samples,
+# every 30 s and at the end of each step), so this is a report, not a check: a job's
+# steps (the jobstep Snakemake in "batch", the rule under srun) against its --mem.
+ids=$("${SACCT[@]}" -n -P --format=JobIDRaw | paste -sd,)
+sacct --clusters all -j "$ids" -n -P --format=JobIDRaw,Comment,ReqMem,MaxRSS >"$RUN/log/sacct-steps.txt"
+python - "$RUN/log/sacct-steps.txt" <<'PY' || echo "   (memory report failed; steps: $RUN/log/sacct-steps.txt)"
+import re, sys
+unit = {"K": 1 / 1024, "M": 1, "G": 1024, "T": 1024**2}
+mb = lambda v: float(v[:-1]) * unit[v[-1]] if re.fullmatch(r"[\d.]+[KMGT]", v) else 0.0
+req, used, rule = {}, {}, {}
+for line in open(sys.argv[1]):
+    jid, comment, reqmem, maxrss = (line.rstrip("\n").split("|") + [""] * 4)[:4]
+    base = jid.split(".")[0]
+    if "." not in jid:
+        req[base], rule[base] = mb(reqmem), comment
+    used[base] = used.get(base, 0.0) + mb(maxrss)
+over = sorted((used[j] / req[j], j) for j in req if req[j] and used.get(j, 0) > req[j])
+print(f"   memory (not enforced here): {len(over)} of {len(req)} jobs' steps together peaked above --mem", end="")
+if over:
+    r, j = over[-1]
+    print(f"; most: {rule[j]} {used[j]:.0f} MB for --mem {req[j]:.0f} MB", end="")
+print(f" (steps: {sys.argv[1]})")
+PY
 n_done=$("${SACCT[@]}" -n -P --format=State | grep -c '^COMPLETED$' || true)
 n_all=$("${SACCT[@]}" -n -P --format=State | wc -l)
 ((n_all == n_sub && n_done == n_all)) \
