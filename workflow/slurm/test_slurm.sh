@@ -237,7 +237,7 @@ echo "SLURM run: $s_done of $n_plan steps, $n_sub submitted to SLURM" \
 say "accounting database (sacct): jobs of this run"
 RUNID=$(sed -n 's/^SLURM run ID: //p' "$RUN/log/snakemake-slurm.log" | head -1)
 SACCT=(sacct -X --clusters all --name "$RUNID" --starttime now-1days)
-"${SACCT[@]}" --format=JobID,Comment%36,Account,Partition,AllocCPUS,ReqMem,Timelimit,State,ExitCode,Elapsed \
+"${SACCT[@]}" --format=JobID,Comment%58,Account,Partition,AllocCPUS,ReqMem,Timelimit,State,ExitCode,Elapsed \
     >"$RUN/log/sacct.txt"
 head -2 "$RUN/log/sacct.txt"
 grep -E 'rule_(dirichlet_2d_level|dirichlet_particles_2d_level|work_precision|manifest|summary)' "$RUN/log/sacct.txt" \
