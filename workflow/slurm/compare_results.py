@@ -27,6 +27,7 @@ PROVENANCE_ATTRS = {
     "created", "date_created", "date_modified", "date_issued", "history",
     "wall_time_s", "host_cpus", "hostname", "git_commit", "git_dirty",
     "package_versions", "code_hash", "command",
+    "source",            # "nlsph 0.1.0 (python 3.11.7), git <commit>"
 }
 # Timing and memory of the run, by the project's conventions: names ending in ``_s``
 # (seconds: time_s, assemble_s, baseline_spread_s, ...) or starting with ``peak_rss``;
@@ -36,6 +37,35 @@ PROVENANCE_ATTRS = {
 TIMING_NAME = re.compile(r"(_s$|^peak_rss)")
 TIME_UNITS = {"s", "ms", "us", "ns", "seconds"}
 FROM_WALL_TIMES = {"speedup_over_baseline"}   # baseline_time_s / time_s
+
+
+# Estimates that depend on an unseeded global NumPy RNG inside a library, so they differ
+# between any two runs, local or SLURM alike (seen between two local runs too):
+#  * 1D particles: condition = onenormest(A) * ||A^-1||_1; scipy's onenormest starts
+#    from random +-1 vectors (np.random), and its estimate of ||A||_1 moved by up to
+#    25 % between runs;
+#  * 2D particles: the AMG preconditioner (pyamg smoothed aggregation) scales its
+#    smoother by approximate_spectral_radius, which starts from np.random.rand; GMRES
+#    then stops at slightly different iterates: error and error_seed (GMRES rtol 1e-8)
+#    moved by <= 9e-11 relative, inverse_norm and condition (GMRES rtol 1e-3) by
+#    <= 1.7e-7; the iteration count did not move, one more or less is allowed.
+# (file stem or level directory, variable) -> (rtol, atol); stricter than what the
+# numbers can carry would fail correct runs, looser would hide a real change.
+RANDOMIZED = {
+    ("dirichlet_particles_1d", "condition"): (0.5, 0.0),
+    **{("dirichlet_particles_2d", v): (1e-6, 0.0) for v in ("error", "error_seed")},
+    **{("dirichlet_particles_2d", v): (1e-3, 0.0) for v in ("condition", "inverse_norm")},
+    ("dirichlet_particles_2d", "iterations"): (0.0, 1.0),
+}
+
+
+def tolerance(path: Path, name: str, rtol: float) -> tuple[float, float, bool]:
+    """(rtol, atol, randomized) for variable ``name`` of the file ``path``."""
+    for key in (path.stem, path.parent.name):
+        if (key, name) in RANDOMIZED:
+            r, a = RANDOMIZED[(key, name)]
+            return max(r, rtol), a, True
+    return rtol, 0.0, False
 
 
 def is_timing(name: str, var) -> bool:
@@ -61,12 +91,15 @@ def _attr_diffs(where: str, a: dict, b: dict) -> list[str]:
     return out
 
 
-def _value_diff(name: str, a: xr.DataArray, b: xr.DataArray, rtol: float) -> str | None:
+def _value_diff(name: str, a: xr.DataArray, b: xr.DataArray, rtol: float,
+                atol: float = 0.0) -> str | None:
     if a.dims != b.dims or a.shape != b.shape:
         return f"{name}: dims/shape {a.dims}{a.shape} != {b.dims}{b.shape}"
     x, y = a.values, b.values
+    if atol and x.dtype.kind in "iu" and y.dtype.kind in "iu":
+        x, y = x.astype(float), y.astype(float)
     if x.dtype.kind in "fc" or y.dtype.kind in "fc":
-        equal = np.isclose(x, y, rtol=rtol, atol=0.0, equal_nan=True) if rtol else (
+        equal = np.isclose(x, y, rtol=rtol, atol=atol, equal_nan=True) if (rtol or atol) else (
             (x == y) | (np.isnan(x) & np.isnan(y)))
         if not np.all(equal):
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -90,9 +123,10 @@ def _shape_diff(name: str, a, b) -> str | None:
     return None
 
 
-def compare_file(fa: Path, fb: Path, rtol: float) -> tuple[list[str], list[str], int]:
-    """(differences, timing variables (values not compared), number of variables compared)."""
-    diffs, skipped = [], []
+def compare_file(fa: Path, fb: Path, rtol: float) -> tuple[list[str], list[str], int, list[str]]:
+    """(differences, timing variables (values not compared), number of variables compared,
+    variables compared with a RANDOMIZED tolerance)."""
+    diffs, skipped, loose = [], [], []
     with xr.open_dataset(fa, decode_times=False) as a, xr.open_dataset(fb, decode_times=False) as b:
         a, b = a.load(), b.load()
         diffs += _attr_diffs("global", a.attrs, b.attrs)
@@ -109,12 +143,15 @@ def compare_file(fa: Path, fb: Path, rtol: float) -> tuple[list[str], list[str],
                 if msg:
                     diffs.append(msg)
                 continue
-            msg = _value_diff(name, a[name].variable, b[name].variable, rtol)
+            r, t, randomized = tolerance(fa, name, rtol)
+            if randomized:
+                loose.append(f"{name} (rtol {r:g}" + (f", atol {t:g})" if t else ")"))
+            msg = _value_diff(name, a[name].variable, b[name].variable, r, t)
             if msg:
                 diffs.append(msg)
             diffs += _attr_diffs(name, a[name].attrs, b[name].attrs)
             compared += 1
-    return diffs, skipped, compared
+    return diffs, skipped, compared, loose
 
 
 def main(argv=None) -> int:
@@ -132,12 +169,14 @@ def main(argv=None) -> int:
         return 1
     for f in sorted(files_a ^ files_b):
         problems[str(f)] = [f"only in {args.first if f in files_a else args.second}"]
-    n_vars = n_timing = 0
+    n_vars = n_timing = n_loose = 0
     for f in sorted(files_a & files_b):
-        diffs, skipped, compared = compare_file(args.first / f, args.second / f, args.rtol)
+        diffs, skipped, compared, loose = compare_file(args.first / f, args.second / f, args.rtol)
         n_vars += compared
         n_timing += len(skipped)
+        n_loose += len(loose)
         note = f" (timing, values not compared: {', '.join(skipped)})" if skipped else ""
+        note += f" (randomized estimates: {', '.join(loose)})" if loose else ""
         print(f"  {'DIFFERS' if diffs else 'equal  '}  {f}  {compared} variables{note}")
         if diffs:
             problems[str(f)] = diffs
@@ -150,7 +189,8 @@ def main(argv=None) -> int:
         return 1
     tol = "exactly" if not args.rtol else f"to rtol={args.rtol:g}"
     print(f"compare: {len(files_a)} netCDF files, {n_vars} variables and coordinates "
-          f"equal {tol}; {n_timing} timing/memory variables: same shape and NaN pattern, "
+          f"equal ({n_vars - n_loose} {tol}, {n_loose} randomized estimates within their "
+          f"RANDOMIZED tolerances); {n_timing} timing/memory variables: same shape and NaN pattern, "
           f"values not compared ({args.first} vs {args.second})")
     return 0
 
