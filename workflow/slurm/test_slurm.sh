@@ -241,7 +241,7 @@ SACCT=(sacct -X --clusters all --name "$RUNID" --starttime now-1days)
     >"$RUN/log/sacct.txt"
 head -2 "$RUN/log/sacct.txt"
 grep -E 'rule_(dirichlet_2d_level|dirichlet_particles_2d_level|work_precision|manifest|summary)' "$RUN/log/sacct.txt" \
-    | sort -k10,10 -r | head -8
+    | sort -k10,10 -r | awk 'NR <= 8'    # not head: with pipefail, sort would die of SIGPIPE
 echo "   ... (all $(($(wc -l <"$RUN/log/sacct.txt") - 2)) rows: $RUN/log/sacct.txt)"
 "${SACCT[@]}" -n -P --format=State | sort | uniq -c | sed 's/^/   state: /'
 "${SACCT[@]}" -n -P --format=ElapsedRaw | awk '{s += $1; if ($1 > m) m = $1} END {printf "   Elapsed: sum %d s, longest %d s\n", s, m}'
