@@ -32,8 +32,8 @@ test: $(STAMP)  ## the test suite (fast tier and the quick DAG end to end)
 test-slow: $(STAMP)  ## the slow tier of the test suite
 	$(BIN)/python -m pytest -m slow
 
-# Opt-in, not in .ci/run: needs root on Debian 12 and ~10 min; workflow/notes/slurm.md
-test-slurm: $(STAMP)  ## a one-node SLURM cluster here runs quick targets via profiles/slurm; must equal a local run
+# Opt-in, not in .ci/run: needs root on Debian 12 and ~20 min (whole quick config); workflow/notes/slurm.md
+test-slurm: $(STAMP)  ## a one-node SLURM cluster here runs the quick config via profiles/slurm; must equal a local run
 	bash workflow/slurm/test_slurm.sh
 
 lint: $(STAMP)  ## ruff, snakefmt --check and snakemake --lint
