@@ -28,6 +28,10 @@ def ok(inputs, output):
 def boom(inputs, output):
     raise RuntimeError("deliberate failure")
 
+def draw(inputs, output):
+    import numpy as np
+    Path(output).write_text(repr(float(np.random.rand())))
+
 def sleepy(inputs, output):
     Path(output + ".started").write_text(str(os.getpid()))
     time.sleep(60)
@@ -120,3 +124,15 @@ def test_socket_is_specific_to_checkout_and_environment(tmp_path):
     assert a == jobserver.socket_path(str(tmp_path), "/x/src")
     assert a != jobserver.socket_path(str(tmp_path), "/y/src")
     assert a != jobserver.socket_path(str(tmp_path / "sub"), "/x/src")
+
+
+def test_global_generators_are_seeded_per_job(server):
+    """Library estimators that draw from NumPy's global generator (scipy's onenormest,
+    pyamg) give the same numbers in every run, served or fresh."""
+    tmp_path, path, pythonpath = server
+    assert run_job(tmp_path, path, pythonpath, "draw", "d1.txt").wait(30) == 0
+    assert run_job(tmp_path, path, pythonpath, "draw", "d2.txt").wait(30) == 0
+    fresh = run_job(tmp_path, str(tmp_path / "no-server.sock"), pythonpath, "draw", "d3.txt")
+    assert fresh.wait(60) == 0
+    values = {(tmp_path / f"d{i}.txt").read_text() for i in (1, 2, 3)}
+    assert len(values) == 1, values

@@ -71,6 +71,23 @@ class _Clock:
         self.t = now
 
 
+def _seed_global_rngs(seed: int = 0) -> None:
+    """Seed NumPy's and Python's global generators, identically for every job.
+
+    The project's own randomness is seeded explicitly (``default_rng(seed)``), but
+    library estimators draw from the global generator: scipy's ``onenormest`` (the 1D
+    particle condition estimates) and pyamg's spectral-radius estimate (the 2D particle
+    preconditioner). Unseeded, two runs of the same job differed (1D condition numbers
+    by up to 25 %, 2D errors by 1e-10); seeded, a rerun is bit-identical.
+    """
+    import random
+
+    import numpy as np
+
+    random.seed(seed)
+    np.random.seed(seed)
+
+
 def _datasets(paths):
     return [importlib.import_module("nlsph.io").open_result(p) for p in paths]
 
@@ -85,6 +102,7 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
     """Run one job described by ``spec`` (see the module docstring); ``startup_offset``
     is start-up time spent before this process existed (a job server's client)."""
     clock = _Clock(startup_offset)
+    _seed_global_rngs()
     role, outs = spec["role"], spec["outputs"]
     log = logging.getLogger("nlsph.jobs")
     log.info("job %s (%s) start", spec["rule"] + (f" [{spec['level']}]" if spec.get("level") else ""), role)

@@ -39,24 +39,14 @@ TIME_UNITS = {"s", "ms", "us", "ns", "seconds"}
 FROM_WALL_TIMES = {"speedup_over_baseline"}   # baseline_time_s / time_s
 
 
-# Estimates that depend on an unseeded global NumPy RNG inside a library, so they differ
-# between any two runs, local or SLURM alike (seen between two local runs too):
-#  * 1D particles: condition = onenormest(A) * ||A^-1||_1; scipy's onenormest starts
-#    from random +-1 vectors (np.random), and its estimate of ||A||_1 moved by up to
-#    25 % between runs;
-#  * 2D particles: the AMG preconditioner (pyamg smoothed aggregation) scales its
-#    smoother by approximate_spectral_radius, which starts from np.random.rand; GMRES
-#    then stops at slightly different iterates: error and error_seed (GMRES rtol 1e-8)
-#    moved by <= 9e-11 relative, inverse_norm and condition (GMRES rtol 1e-3) by
-#    <= 1.7e-7; the iteration count did not move, one more or less is allowed.
-# (file stem or level directory, variable) -> (rtol, atol); stricter than what the
-# numbers can carry would fail correct runs, looser would hide a real change.
-RANDOMIZED = {
-    ("dirichlet_particles_1d", "condition"): (0.5, 0.0),
-    **{("dirichlet_particles_2d", v): (1e-6, 0.0) for v in ("error", "error_seed")},
-    **{("dirichlet_particles_2d", v): (1e-3, 0.0) for v in ("condition", "inverse_norm")},
-    ("dirichlet_particles_2d", "iterations"): (0.0, 1.0),
-}
+# Estimates that once depended on an unseeded global NumPy RNG inside a library and so
+# differed between any two runs, local or SLURM alike: scipy's onenormest (1D particle
+# condition numbers, up to 25 %) and pyamg's approximate_spectral_radius (2D particle
+# preconditioner: errors by 9e-11, condition estimates by 1.7e-7). Since every job seeds
+# the global generators (nlsph.jobs._seed_global_rngs) and ||A||_1 is computed exactly,
+# reruns are bit-identical and nothing needs a tolerance. The mechanism stays for a
+# future randomized estimate: (file stem or level directory, variable) -> (rtol, atol).
+RANDOMIZED: dict[tuple[str, str], tuple[float, float]] = {}
 
 
 def tolerance(path: Path, name: str, rtol: float) -> tuple[float, float, bool]:

@@ -198,14 +198,16 @@ def asymmetry(A, V):
 
 
 def solve_direct(A, f):
-    """Sparse LU solve and the 1-norm condition estimate ||A||_1 ||A^-1||_1 (onenormest)."""
+    """Sparse LU solve and the 1-norm condition estimate ||A||_1 ||A^-1||_1: ||A||_1
+    exactly (the largest column sum), ||A^-1||_1 by ``onenormest`` on the LU solves
+    (a lower estimate; its random start comes from the job's seeded global generator)."""
     lu = spla.splu(A.tocsc())
     u = lu.solve(f)
     n = A.shape[0]
     inv = spla.LinearOperator((n, n), matvec=lu.solve, rmatvec=lambda v: lu.solve(v, trans="T"),
                               dtype=float)
     inv_norm = float(spla.onenormest(inv))
-    return u, inv_norm, float(spla.onenormest(A)) * inv_norm
+    return u, inv_norm, float(abs(A).sum(axis=0).max()) * inv_norm
 
 
 def amg_preconditioner(A_sym):
