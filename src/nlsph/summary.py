@@ -401,7 +401,8 @@ class InlineValues(dict):
         self._summary = None
         self._nc = {}
         self.update(order=self.order, orders=self.orders, rows=self.rows, nc=self.nc, csv=self.csv, at=self.at, f=_f_inline, seq=_seq,
-                    rng=_range, np=np, float=float, int=int, len=len, min=min, max=max, abs=abs)
+                    rng=_range, np=np, float=float, int=int, len=len, min=min, max=max, abs=abs,
+                    getattr=getattr, sum=sum, sorted=sorted)
 
     @property
     def summary(self) -> pd.DataFrame:
