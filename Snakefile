@@ -53,13 +53,15 @@ onstart:
             os.environ[jobserver.ENV] = _sock
 
 
-onsuccess:
+def stop_jobserver():
     from nlsph import jobserver
 
     jobserver.stop(os.environ.get(jobserver.ENV))
+
+
+onsuccess:
+    stop_jobserver()
 
 
 onerror:
-    from nlsph import jobserver
-
-    jobserver.stop(os.environ.get(jobserver.ENV))
+    stop_jobserver()

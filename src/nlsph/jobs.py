@@ -28,6 +28,7 @@ import sys
 import time
 
 from .freshness import write_stamp
+from .jobserver import _process_age
 
 # What each role imports besides the job's own module (by name, so that the code hash
 # of a job covers exactly these: nlsph.registry adds them to every job of the role).
@@ -35,20 +36,6 @@ WRITERS = {"run": ["nlsph.io", "nlsph.health"], "level": ["nlsph.io", "nlsph.hea
            "merge": ["nlsph.io", "nlsph.health"],
            "table": ["nlsph.io", "nlsph.rates", "nlsph.reporting"], "figure": ["nlsph.io", "nlsph.plotting"],
            "summary": []}
-
-
-def _process_age() -> float:
-    """Seconds since this process started (Linux ``/proc``; 0 where unavailable)."""
-    import os
-
-    try:
-        with open("/proc/self/stat") as fh:
-            start_ticks = float(fh.read().rpartition(")")[2].split()[19])
-        with open("/proc/uptime") as fh:
-            uptime = float(fh.read().split()[0])
-        return max(0.0, uptime - start_ticks / os.sysconf("SC_CLK_TCK"))
-    except (OSError, ValueError, IndexError):
-        return 0.0
 
 
 class _Clock:

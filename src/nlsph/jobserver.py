@@ -20,7 +20,8 @@ What keeps this equivalent to a fresh process:
   BLAS/OpenMP/numba thread); a job that declares more threads runs in its own process.
 * The child gets the client's environment (numba's configuration is re-read from it:
   ``NUMBA_CACHE_DIR``), working directory, ``sys.argv`` (so the files' ``history``
-  names the real command), fresh random seeds and default signal handlers.  If the client dies (Snakemake cancels a job), the child is killed.
+  names the real command) and default signal handlers; the job itself seeds the global
+  random generators (``nlsph.jobs``), so a served job draws what a fresh one draws.  If the client dies (Snakemake cancels a job), the child is killed.
 * The socket is specific to the interpreter, ``PYTHONPATH`` and working directory
   (:func:`socket_path`), so another checkout or environment never reaches it.
 * Any failure to reach the server makes the client run the job itself.
@@ -71,6 +72,7 @@ def socket_path(cwd: str | None = None, pythonpath: str | None = None) -> str:
 
 # ----------------------------------------------------------------------------- client
 def _process_age() -> float:
+    """Seconds since this process started (Linux ``/proc``; 0 where unavailable)."""
     try:
         with open("/proc/self/stat") as fh:
             start_ticks = float(fh.read().rpartition(")")[2].split()[19])
@@ -144,12 +146,6 @@ def _child(req: dict, fds: list[int], closing) -> None:
         os.environ.update(req["env"])
         os.environ.pop(ENV, None)        # a job never delegates further
         sys.argv = list(req["argv"])
-        import random
-
-        import numpy as np
-
-        random.seed()
-        np.random.seed()
         if "numba" in sys.modules:       # its config (NUMBA_CACHE_DIR, ...) is read at import
             sys.modules["numba"].core.config.reload_config()
         from . import jobs

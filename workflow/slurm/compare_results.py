@@ -39,23 +39,10 @@ TIME_UNITS = {"s", "ms", "us", "ns", "seconds"}
 FROM_WALL_TIMES = {"speedup_over_baseline"}   # baseline_time_s / time_s
 
 
-# Estimates that once depended on an unseeded global NumPy RNG inside a library and so
-# differed between any two runs, local or SLURM alike: scipy's onenormest (1D particle
-# condition numbers, up to 25 %) and pyamg's approximate_spectral_radius (2D particle
-# preconditioner: errors by 9e-11, condition estimates by 1.7e-7). Since every job seeds
-# the global generators (nlsph.jobs._seed_global_rngs) and ||A||_1 is computed exactly,
-# reruns are bit-identical and nothing needs a tolerance. The mechanism stays for a
-# future randomized estimate: (file stem or level directory, variable) -> (rtol, atol).
-RANDOMIZED: dict[tuple[str, str], tuple[float, float]] = {}
-
-
-def tolerance(path: Path, name: str, rtol: float) -> tuple[float, float, bool]:
-    """(rtol, atol, randomized) for variable ``name`` of the file ``path``."""
-    for key in (path.stem, path.parent.name):
-        if (key, name) in RANDOMIZED:
-            r, a = RANDOMIZED[(key, name)]
-            return max(r, rtol), a, True
-    return rtol, 0.0, False
+# No estimate needs a tolerance of its own: scipy's onenormest and pyamg's spectral-radius
+# estimate once drew from NumPy's unseeded global generator (1D particle condition numbers
+# moved by up to 25 % between runs, 2D particle errors by 9e-11); every job now seeds it
+# (nlsph.jobs._seed_global_rngs) and the 1D ||A||_1 is exact, so reruns are bit-identical.
 
 
 def is_timing(name: str, var) -> bool:
@@ -81,15 +68,12 @@ def _attr_diffs(where: str, a: dict, b: dict) -> list[str]:
     return out
 
 
-def _value_diff(name: str, a: xr.DataArray, b: xr.DataArray, rtol: float,
-                atol: float = 0.0) -> str | None:
+def _value_diff(name: str, a: xr.DataArray, b: xr.DataArray, rtol: float) -> str | None:
     if a.dims != b.dims or a.shape != b.shape:
         return f"{name}: dims/shape {a.dims}{a.shape} != {b.dims}{b.shape}"
     x, y = a.values, b.values
-    if atol and x.dtype.kind in "iu" and y.dtype.kind in "iu":
-        x, y = x.astype(float), y.astype(float)
     if x.dtype.kind in "fc" or y.dtype.kind in "fc":
-        equal = np.isclose(x, y, rtol=rtol, atol=atol, equal_nan=True) if (rtol or atol) else (
+        equal = np.isclose(x, y, rtol=rtol, atol=0.0, equal_nan=True) if rtol else (
             (x == y) | (np.isnan(x) & np.isnan(y)))
         if not np.all(equal):
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -113,10 +97,9 @@ def _shape_diff(name: str, a, b) -> str | None:
     return None
 
 
-def compare_file(fa: Path, fb: Path, rtol: float) -> tuple[list[str], list[str], int, list[str]]:
-    """(differences, timing variables (values not compared), number of variables compared,
-    variables compared with a RANDOMIZED tolerance)."""
-    diffs, skipped, loose = [], [], []
+def compare_file(fa: Path, fb: Path, rtol: float) -> tuple[list[str], list[str], int]:
+    """(differences, timing variables (values not compared), number of variables compared)."""
+    diffs, skipped = [], []
     with xr.open_dataset(fa, decode_times=False) as a, xr.open_dataset(fb, decode_times=False) as b:
         a, b = a.load(), b.load()
         diffs += _attr_diffs("global", a.attrs, b.attrs)
@@ -133,15 +116,12 @@ def compare_file(fa: Path, fb: Path, rtol: float) -> tuple[list[str], list[str],
                 if msg:
                     diffs.append(msg)
                 continue
-            r, t, randomized = tolerance(fa, name, rtol)
-            if randomized:
-                loose.append(f"{name} (rtol {r:g}" + (f", atol {t:g})" if t else ")"))
-            msg = _value_diff(name, a[name].variable, b[name].variable, r, t)
+            msg = _value_diff(name, a[name].variable, b[name].variable, rtol)
             if msg:
                 diffs.append(msg)
             diffs += _attr_diffs(name, a[name].attrs, b[name].attrs)
             compared += 1
-    return diffs, skipped, compared, loose
+    return diffs, skipped, compared
 
 
 def main(argv=None) -> int:
@@ -159,14 +139,12 @@ def main(argv=None) -> int:
         return 1
     for f in sorted(files_a ^ files_b):
         problems[str(f)] = [f"only in {args.first if f in files_a else args.second}"]
-    n_vars = n_timing = n_loose = 0
+    n_vars = n_timing = 0
     for f in sorted(files_a & files_b):
-        diffs, skipped, compared, loose = compare_file(args.first / f, args.second / f, args.rtol)
+        diffs, skipped, compared = compare_file(args.first / f, args.second / f, args.rtol)
         n_vars += compared
         n_timing += len(skipped)
-        n_loose += len(loose)
         note = f" (timing, values not compared: {', '.join(skipped)})" if skipped else ""
-        note += f" (randomized estimates: {', '.join(loose)})" if loose else ""
         print(f"  {'DIFFERS' if diffs else 'equal  '}  {f}  {compared} variables{note}")
         if diffs:
             problems[str(f)] = diffs
@@ -179,8 +157,7 @@ def main(argv=None) -> int:
         return 1
     tol = "exactly" if not args.rtol else f"to rtol={args.rtol:g}"
     print(f"compare: {len(files_a)} netCDF files, {n_vars} variables and coordinates "
-          f"equal ({n_vars - n_loose} {tol}, {n_loose} randomized estimates within their "
-          f"RANDOMIZED tolerances); {n_timing} timing/memory variables: same shape and NaN pattern, "
+          f"equal {tol}; {n_timing} timing/memory variables: same shape and NaN pattern, "
           f"values not compared ({args.first} vs {args.second})")
     return 0
 
