@@ -53,15 +53,13 @@ onstart:
             os.environ[jobserver.ENV] = _sock
 
 
-def stop_jobserver():
+onsuccess:
     from nlsph import jobserver
 
     jobserver.stop(os.environ.get(jobserver.ENV))
 
 
-onsuccess:
-    stop_jobserver()
-
-
 onerror:
-    stop_jobserver()
+    from nlsph import jobserver
+
+    jobserver.stop(os.environ.get(jobserver.ENV))
