@@ -1,5 +1,9 @@
 """The fused compiled chapter-2 kernels equal a weights-then-update reference and the NumPy baseline."""
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -132,3 +136,29 @@ def test_numpy_baseline_equals_compiled(model, kernel, scheme, R, local):
     assert c == cb
     assert np.abs(x - xb).max() < 1e-14
     assert np.abs(u - ub).max() < 1e-12 * np.abs(u).max()
+
+
+_CACHE_PROBE = """
+import math, sys
+from nlsph.ch2 import runs
+h = lambda N: 2 * math.pi / N
+cases = [("I", "singular", s, 1280, 0.2) for s in (1, 2)] + [("II", "bspline", 1, 1280, 0.2),
+         ("I", "singular", 1, 2560, h(2560) ** 2), ("II", "bspline", 2, 1280, math.sqrt(h(1280)))]
+print(repr([runs.simulate_run(*c, 0.25, 1.0, False)["error"] for c in cases]))
+"""
+
+
+@pytest.mark.slow
+def test_results_do_not_depend_on_numba_cache_state(tmp_path):
+    # A job compiles the kernels or loads them from the shared numba cache, depending on
+    # what ran before it (a SLURM run starts empty).  With fastmath "contract" the two
+    # gave errors 2e-14 apart (fused multiply-adds formed in one and not the other); the
+    # flags in schemes.FAST must give the same bits either way.
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"),
+               PYTHONPATH=os.pathsep.join([str(Path(__file__).parents[1] / "src"),
+                                           os.environ.get("PYTHONPATH", "")]))
+    run = lambda: subprocess.run([sys.executable, "-c", _CACHE_PROBE], env=env, check=True,
+                                 capture_output=True, text=True).stdout
+    fresh = run()                     # empty cache: everything compiled in this process
+    assert any((tmp_path / "numba").rglob("*.nbc"))
+    assert run() == fresh             # everything loaded from the cache

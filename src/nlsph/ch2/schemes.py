@@ -23,6 +23,13 @@ import numpy as np
 
 TWO_PI = 2.0 * math.pi
 
+# fastmath for the neighbour sums, without "contract": whether LLVM fuses a multiply
+# and an add into one FMA depends on where a function is inlined, so with it the same
+# source compiled fresh and loaded from numba's cache gave answers 2e-14 apart (and a
+# result depended on the state of the cache a job started from).  "reassoc" alone lets
+# the sums vectorise; the others do not change the order of the operations.
+FAST = {"nnan", "ninf", "nsz", "arcp", "afn", "reassoc"}      # a set (numba rejects frozenset)
+
 
 @numba.njit(cache=True, inline="always")
 def _rho(s):
@@ -228,7 +235,7 @@ def _no_second_neighbour(xe, n, R):
     return far
 
 
-@numba.njit(cache=True, fastmath=True, error_model="numpy")
+@numba.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _model1_inner(xe, ue, be, che, lo, hi, s, xj, uj, bj, chj, R, code, scheme):
     # sum over the neighbours i in [lo, hi) but the farthest: W = (P(d) - P(d_prev)) / d with
     # d_prev the distance of the next closer one, i + s (P(0) = 0).  Countable, unit stride
@@ -246,7 +253,7 @@ def _model1_inner(xe, ue, be, che, lo, hi, s, xj, uj, bj, chj, R, code, scheme):
     return acc
 
 
-@numba.njit(cache=True, fastmath=True, error_model="numpy")
+@numba.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     """One step of (2.10) (scheme 1) or (2.12) (scheme 2); returns interactions used.
 
@@ -337,7 +344,7 @@ def _model2_term(xi, Fi, Fp, ui, chi, shi, s, xj, uj, cj, sj, c0, c2, b1):
 TAIL = 8      # vector width x interleave of the loops below (AVX2/AVX-512: 4 doubles x 2)
 
 
-@numba.njit(cache=True, fastmath=True, error_model="numpy")
+@numba.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1):
     # Sums A, B, D, N over the neighbours of both sides but the farthest of each, and
     # F(d_{K-1}) of the farthest inner neighbour of each side.  F(d) is formed once per
@@ -384,7 +391,7 @@ def _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1
     return A, B, D, Nj, Fb[Kl + Kr - 2], Fb[0]
 
 
-@numba.njit(cache=True, fastmath=True, error_model="numpy")
+@numba.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     """One step of (2.21) (scheme 1) or (2.23) (scheme 2); returns interactions used.
 
