@@ -123,3 +123,32 @@ def test_cfl_check_names_the_bound():
         experiments.check("model1_fixed", dict(QUICK["model1_fixed"], c_dt=0.3))
     with pytest.raises(ValueError, match="not a Model II kernel"):
         experiments.check("model2_fixed", dict(QUICK["model2_fixed"], kernel="singular"))
+
+
+def test_atan2_within_two_ulp_of_libm():
+    # schemes.atan2 (Cephes' atan, vectorisable) replaces math.atan2 in the trajectories
+    import numba
+
+    from nlsph.ch2.schemes import atan2, positions
+
+    @numba.njit
+    def many(y, x, out):
+        for j in range(y.size):
+            out[j] = atan2(y[j], x[j])
+
+    rng = np.random.default_rng(0)
+    n = 200_000
+    y = rng.standard_normal(n) * 10.0 ** rng.uniform(-8, 8, n)
+    x = rng.standard_normal(n) * 10.0 ** rng.uniform(-8, 8, n)
+    y[:4], x[:4] = [0.0, 1.0, -1.0, 0.0], [-1.0, 1e-300, -1e-300, 2.0]
+    out = np.empty(n)
+    many(y, x, out)
+    ref = np.arctan2(y, x)
+    assert np.all(np.abs(out - ref) <= 2 * np.spacing(np.abs(ref)))
+    # on the trajectories x(t) = 2 atan2(sin(x0/2) e^t, cos(x0/2)): 1 ulp of x
+    x0 = np.linspace(0.0, 2 * np.pi, 4097)[:-1]
+    for t in (0.0, 0.3, 1.0, 5.0):
+        got = np.empty_like(x0)
+        positions(np.sin(0.5 * x0), np.cos(0.5 * x0), t, got, 1.0)
+        want = 2.0 * np.arctan2(np.sin(0.5 * x0) * np.exp(t), np.cos(0.5 * x0))
+        assert np.all(np.abs(got - want) <= np.spacing(np.maximum(np.abs(want), 1e-300)))

@@ -33,9 +33,12 @@ def caption(fig, text: str) -> None:
 
 
 def tidy_log_axes(fig) -> None:
-    """Minor tick labels on log axes: none when the axis spans more than about one
-    decade, else only at mantissas 2 and 5 (compact, no collisions)."""
-    from matplotlib.ticker import FuncFormatter, NullFormatter
+    """Minor ticks on log axes: none when the axis spans more than three decades (the
+    decade grid is enough there, and the minor ticks and their grid lines were most of
+    a figure's drawing time: 5.0 s -> 2.0 s for fig4_particles_2d); unlabelled from
+    about one decade to three; below that labelled at mantissas 2 and 5 only
+    (compact, no collisions)."""
+    from matplotlib.ticker import FuncFormatter, NullFormatter, NullLocator
 
     def label(v, _pos):
         m = v / 10 ** np.floor(np.log10(v) + 1e-9)
@@ -47,7 +50,9 @@ def tidy_log_axes(fig) -> None:
             if scale != "log":
                 continue
             lo, hi = sorted(lim)
-            if lo > 0 and np.log10(hi / lo) > 1.6:
+            if lo > 0 and np.log10(hi / lo) > 3.0:
+                axis.set_minor_locator(NullLocator())
+            elif lo > 0 and np.log10(hi / lo) > 1.6:
                 axis.set_minor_formatter(NullFormatter())
             else:
                 axis.set_minor_formatter(FuncFormatter(label))

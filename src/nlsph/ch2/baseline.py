@@ -7,7 +7,7 @@ the answers agree with it to rounding (about 1e-13 relative after a run).
 
 Exception: where a neighbour distance ties the support radius exactly (delta = 4h
 on the uniform initial grid), the neighbour count is decided by the last bit of
-the positions, and ``np.arctan2`` differs from the libm ``atan2`` of the compiled
+the positions, and ``np.arctan2`` differs from ``schemes.atan2`` of the compiled
 code by one ulp at some points; the two then differ at the 1e-5 level.
 """
 
