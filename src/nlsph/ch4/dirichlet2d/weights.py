@@ -66,37 +66,40 @@ def _fit(W0, Z, M, ea, eb, delta):
     nm = ea.shape[0]
     W = np.zeros_like(W0)
     resid = np.zeros(m)
-    V = np.zeros((nm, k))       # the same monomials at the same offsets for every node
+    V = np.zeros((k, nm))       # the same monomials at the same offsets for every node
     for a in range(nm):
         for j in range(k):
-            V[a, j] = (Z[j, 0] / delta) ** ea[a] * (Z[j, 1] / delta) ** eb[a]
+            V[j, a] = (Z[j, 0] / delta) ** ea[a] * (Z[j, 1] / delta) ** eb[a]
     for i in nb.prange(m):
         w0 = W0[i]
         G = np.zeros((nm, nm))
         rhs = M[i].copy()
-        for a in range(nm):
-            for j in range(k):
-                if w0[j] != 0.0:       # skipping zero terms leaves the sums bit-identical
-                    rhs[a] -= V[a, j] * w0[j]
-            for b in range(nm):
-                acc = 0.0
-                for j in range(k):
-                    if w0[j] != 0.0:
-                        acc += V[a, j] * w0[j] * V[b, j]
-                G[a, b] = acc
+        vw = np.empty(nm)
+        # offsets outer, the nm^2 sums inner: each sum still adds its terms in the order
+        # of j (bit-identical to one sum after the other), but the sums no longer wait
+        # on each other.  Skipping zero terms leaves the sums bit-identical too.
+        for j in range(k):
+            if w0[j] == 0.0:
+                continue
+            for a in range(nm):
+                vw[a] = V[j, a] * w0[j]
+                rhs[a] -= vw[a]
+            for a in range(nm):
+                for b in range(nm):
+                    G[a, b] += vw[a] * V[j, b]
         lam = np.linalg.solve(G, rhs)
         for j in range(k):
             if w0[j] == 0.0:
                 continue
             c = 0.0
             for a in range(nm):
-                c += lam[a] * V[a, j]
+                c += lam[a] * V[j, a]
             W[i, j] = w0[j] * (1.0 + c)
         err = 0.0
         for a in range(nm):
             acc = 0.0
             for j in range(k):
-                acc += V[a, j] * W[i, j]
+                acc += V[j, a] * W[i, j]
             err = max(err, abs(acc - M[i, a]) / max(abs(M[i, 0]), 1e-300))
         resid[i] = err
     return W, resid

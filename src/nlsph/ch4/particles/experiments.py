@@ -120,14 +120,16 @@ def _one_set(dim, cfg, d, N, layout, seed, methods, kernel, problem, continuum):
         u_ex, f = mf.exact(X[:, 0], X[:, 1]), mf.source(X[:, 0], X[:, 1])
     c = lo.lattice_normalization(kernel, d, h)
     bulk = sc.bulk_matrix(X, V, d, kernel, c, geom)
+    ghosts = sc.ghost_pairs(X, Y, VY, d, kernel, c, geom)       # shared by constant and the Morris variants
+    bulk_skew = sc.skew_norm(bulk[0], V)     # theirs: they add a diagonal to the bulk matrix
     layer = geom.layer(X, d)
     out = {}
     M0 = None
     if dim == 2:
         # the proposed matrices are nonsymmetric: precondition them with the constant extension
-        M0 = sc.amg_preconditioner(sc.assemble("constant", X, V, Y, VY, d, kernel, c, geom, bulk).A)
+        M0 = sc.amg_preconditioner(sc.assemble("constant", X, V, Y, VY, d, kernel, c, geom, bulk, ghosts).A)
     for m in methods:
-        op = sc.assemble(m, X, V, Y, VY, d, kernel, c, geom, bulk)
+        op = sc.assemble(m, X, V, Y, VY, d, kernel, c, geom, bulk, ghosts)
         t0 = time.perf_counter()
         r = {}
         if dim == 1:
@@ -142,7 +144,7 @@ def _one_set(dim, cfg, d, N, layout, seed, methods, kernel, problem, continuum):
         r["time_solve"] = time.perf_counter() - t0
         tau = op.A @ u_ex - f
         r.update(error=float(np.abs(u - u_ex).max()), condition=cond, inverse_norm=inv,
-                 asymmetry=sc.asymmetry(op.A, V),
+                 asymmetry=sc.asymmetry(op.A, V, None if m.startswith("proposed") else bulk_skew),
                  truncation_layer=float(np.abs(tau[layer]).max()),
                  truncation_bulk=float(np.abs(tau[~layer]).max()) if (~layer).any() else np.nan,
                  max_ratio=op.max_ratio, time_distances=op.time_distances,

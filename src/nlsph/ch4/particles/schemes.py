@@ -121,7 +121,13 @@ def bulk_matrix(X, V, delta, kernel: RadialKernel, c, geom):
     return (sp.diags(np.asarray(W.sum(axis=1)).ravel()) - W).tocsr(), (i, j, z, wv)
 
 
-def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=None):
+def ghost_pairs(X, Y, VY, delta, kernel: RadialKernel, c, geom):
+    """Interior-ghost pairs (i, j, z_ij) within delta and their weights c w(|z|) V_j."""
+    gi, gj, gz = neighbour_pairs(X, Y, delta, geom.box)
+    return gi, gj, gz, c * kernel(np.sqrt(np.sum(gz * gz, axis=1)), delta) * VY[gj]
+
+
+def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=None, ghosts=None):
     """Particle operator of ``method`` (see the module docstring).
 
     Parameters
@@ -134,8 +140,8 @@ def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=Non
     kernel, c
         Kernel and its lattice normalisation.
     geom : Wall1D or Hole2D
-    bulk : tuple, optional
-        ``bulk_matrix(...)`` computed once per particle set.
+    bulk, ghosts : tuple, optional
+        ``bulk_matrix(...)`` and ``ghost_pairs(...)``, computed once per particle set.
     """
     t0 = time.perf_counter()
     if bulk is None:
@@ -172,8 +178,7 @@ def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=Non
         A = (B + G).tocsr()
         npairs = int(si.size)
     elif method in ("constant", "morris", "morris_capped", "morris_radial"):
-        gi, gj, gz = neighbour_pairs(X, Y, delta, geom.box)
-        wg = c * kernel(np.sqrt(np.sum(gz * gz, axis=1)), delta) * VY[gj]
+        gi, gj, gz, wg = ghosts if ghosts is not None else ghost_pairs(X, Y, VY, delta, kernel, c, geom)
         beta = np.ones_like(wg)
         if method != "constant":
             ta = time.perf_counter()
@@ -191,10 +196,19 @@ def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=Non
     return ParticleOperator(A, t1 - t0, time.perf_counter() - t1, t_dist, npairs, max_ratio)
 
 
-def asymmetry(A, V):
-    """||diag(V) A - (diag(V) A)^T||_F / ||diag(V) A||_F (0 for a V-weighted symmetric operator)."""
+def skew_norm(A, V):
+    """||diag(V) A - (diag(V) A)^T||_F.  Adding a diagonal to A leaves it unchanged, bit
+    for bit (the diagonal cancels exactly and the off-diagonal entries are A's)."""
     M = sp.diags(V) @ A
-    return float(spla.norm(M - M.T) / spla.norm(M))
+    return float(spla.norm(M - M.T))
+
+
+def asymmetry(A, V, skew=None):
+    """||diag(V) A - (diag(V) A)^T||_F / ||diag(V) A||_F (0 for a V-weighted symmetric operator).
+
+    ``skew``: the numerator when known, e.g. ``skew_norm(B, V)`` for A = B + a diagonal."""
+    num = skew_norm(A, V) if skew is None else skew
+    return float(num / spla.norm(sp.diags(V) @ A))
 
 
 def solve_direct(A, f):
