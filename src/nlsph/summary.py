@@ -391,6 +391,10 @@ class InlineValues(dict):
     ``at(name, query, column="error", row=-1)``
         one cell of that table: ``column`` of the ``row``-th row matching the pandas
         ``query`` (the last level by default);
+    ``record(path)``
+        a JSON record kept in the repository (path relative to the directory holding
+        ``results``), e.g. ``workflow/notes/slurm-last-run.json``, which ``make
+        test-slurm`` writes: runs outside the archive are quoted from their record;
     ``f(x, spec=".3g")``, ``rng(values, spec=".2f")``, ``np``
         formatting helpers and NumPy.
     """
@@ -400,7 +404,8 @@ class InlineValues(dict):
         self.results = Path(results)
         self._summary = None
         self._nc = {}
-        self.update(order=self.order, orders=self.orders, rows=self.rows, nc=self.nc, csv=self.csv, at=self.at, f=_f_inline, seq=_seq,
+        self.update(order=self.order, orders=self.orders, rows=self.rows, nc=self.nc, csv=self.csv, at=self.at,
+                    record=self.record, f=_f_inline, seq=_seq,
                     rng=_range, np=np, float=float, int=int, len=len, min=min, max=max, abs=abs,
                     getattr=getattr, sum=sum, sorted=sorted)
 
@@ -442,6 +447,11 @@ class InlineValues(dict):
 
     def csv(self, name: str) -> pd.DataFrame:
         return pd.read_csv(self.results / "tables" / f"{name}.csv")
+
+    def record(self, path: str) -> dict:
+        import json
+
+        return json.loads((self.results.resolve().parent / path).read_text())
 
     def at(self, name: str, query: str, column: str = "error", row: int = -1) -> float:
         df = self.csv(name).query(query)

@@ -15,6 +15,7 @@ otherwise.
 from __future__ import annotations
 
 import argparse
+import json
 import re
 import sys
 from pathlib import Path
@@ -129,14 +130,22 @@ def main(argv=None) -> int:
     p.add_argument("first", type=Path, help="run directory (holds results/)")
     p.add_argument("second", type=Path, help="run directory to compare with")
     p.add_argument("--rtol", type=float, default=0.0, help="relative tolerance (default: exact)")
+    p.add_argument("--json", type=Path, help="also write the verdict and counts to this JSON file")
     args = p.parse_args(argv)
+    rc, counts = _compare(args)
+    if args.json:
+        args.json.write_text(json.dumps(counts, indent=1) + "\n")
+    return rc
 
+
+def _compare(args):
+    """Compare the two runs; returns the exit status and the counts for ``--json``."""
     files_a = {f.relative_to(args.first) for f in (args.first / "results").rglob("*.nc")}
     files_b = {f.relative_to(args.second) for f in (args.second / "results").rglob("*.nc")}
     problems: dict[str, list[str]] = {}
     if not files_a and not files_b:
         print(f"compare: no netCDF files under {args.first}/results or {args.second}/results")
-        return 1
+        return 1, {"equal": False, "files": 0}
     for f in sorted(files_a ^ files_b):
         problems[str(f)] = [f"only in {args.first if f in files_a else args.second}"]
     n_vars = n_timing = 0
@@ -154,12 +163,15 @@ def main(argv=None) -> int:
             print(f"  {f}")
             for d in diffs:
                 print(f"      {d}")
-        return 1
+    counts = {"equal": not problems, "rtol": args.rtol, "files": len(files_a | files_b),
+              "variables": n_vars, "timing_variables": n_timing, "differing_files": sorted(problems)}
+    if problems:
+        return 1, counts
     tol = "exactly" if not args.rtol else f"to rtol={args.rtol:g}"
     print(f"compare: {len(files_a)} netCDF files, {n_vars} variables and coordinates "
           f"equal {tol}; {n_timing} timing/memory variables: same shape and NaN pattern, "
           f"values not compared ({args.first} vs {args.second})")
-    return 0
+    return 0, counts
 
 
 if __name__ == "__main__":

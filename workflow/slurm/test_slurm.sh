@@ -244,7 +244,8 @@ grep -E 'rule_(dirichlet_2d_level|dirichlet_particles_2d_level|work_precision|ma
     | sort -k10,10 -r | awk 'NR <= 8'    # not head: with pipefail, sort would die of SIGPIPE
 echo "   ... (all $(($(wc -l <"$RUN/log/sacct.txt") - 2)) rows: $RUN/log/sacct.txt)"
 "${SACCT[@]}" -n -P --format=State | sort | uniq -c | sed 's/^/   state: /'
-"${SACCT[@]}" -n -P --format=ElapsedRaw | awk '{s += $1; if ($1 > m) m = $1} END {printf "   Elapsed: sum %d s, longest %d s\n", s, m}'
+read -r E_SUM E_MAX <<<"$("${SACCT[@]}" -n -P --format=ElapsedRaw | awk '{s += $1; if ($1 > m) m = $1} END {print s + 0, m + 0}')"
+echo "   Elapsed: sum $E_SUM s, longest $E_MAX s"
 # Memory is not enforced on this cluster (no cgroups; jobacct_gather/linux only samples,
 # every 30 s and at the end of each step), so this is a report, not a check: a job's
 # steps (the jobstep Snakemake in "batch", the rule under srun) against its --mem.
@@ -287,8 +288,30 @@ read -r l_done l_total <<<"$(steps_done "$RUN/log/snakemake-local.log")"
 echo "local run: $l_done of $n_plan steps; $(n_stamps build/slurm-local) job stamps written"
 
 say "comparing netCDF results (build/slurm vs build/slurm-local)"
-python "$HERE/compare_results.py" build/slurm build/slurm-local --rtol "$RTOL" \
-    || die "the SLURM run and the local run disagree (table above)"
+set +e
+python "$HERE/compare_results.py" build/slurm build/slurm-local --rtol "$RTOL" --json "$RUN/log/compare.json"
+rc_cmp=$?
+set -e
+# The record of this run (pass or fail), which the README's SLURM paragraph quotes
+# (make readme): commit, versions, job counts and states, times, the comparison.
+RECORD=$REPO/workflow/notes/slurm-last-run.json
+python - "$RUN/log/compare.json" "$RECORD" <<PY
+import json, subprocess, sys, time
+from importlib.metadata import version
+git = lambda *a: subprocess.run(["git", "-C", "$REPO", *a], capture_output=True, text=True).stdout.strip()
+rec = {"date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "commit": git("rev-parse", "HEAD"),
+       "dirty": bool(git("status", "--porcelain", "--untracked-files=no")),
+       "slurm": (lambda r: (r.stdout or r.stderr).strip())(subprocess.run(["sinfo", "--version"], capture_output=True, text=True)),
+       "plugin": version("snakemake-executor-plugin-slurm"), "snakemake": version("snakemake"),
+       "targets": "$TARGETS", "config": "$CONFIG", "jobs_planned": $n_plan, "jobs_submitted": $n_sub,
+       "jobs_completed": $n_done, "sacct_elapsed_sum_s": $E_SUM, "sacct_elapsed_max_s": $E_MAX,
+       "cluster_startup_s": $T_UP, "slurm_run_s": $T_SLURM, "local_run_s": $T_LOCAL, "cpus": $CPUS,
+       "comparison": json.load(open(sys.argv[1]))}
+rec["passed"] = rec["comparison"]["equal"] and rec["jobs_completed"] == rec["jobs_submitted"]
+open(sys.argv[2], "w").write(json.dumps(rec, indent=1) + "\n")
+print(f"   record: {sys.argv[2]}")
+PY
+((rc_cmp == 0)) || die "the SLURM run and the local run disagree (table above; record: $RECORD)"
 
 say "PASSED: $n_all SLURM jobs COMPLETED in sacct; results equal the local run's"
 printf '   targets: %s (%s jobs each run)\n   cluster start-up %ss, SLURM run %ss, local run %ss, total %ss\n' \
