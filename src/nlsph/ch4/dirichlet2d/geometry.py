@@ -96,12 +96,12 @@ def _to_grid(x, t, s):
     return _rotate(np.ascontiguousarray(t), np.ascontiguousarray(s), n1, n2)
 
 
-@nb.njit(parallel=True, cache=True)
+@nb.njit(cache=True)
 def _rotate(t, s, n1, n2):
     m, k = t.shape
     z1 = np.empty((m, k))
     z2 = np.empty((m, k))
-    for i in nb.prange(m):
+    for i in range(m):
         for j in range(k):
             z1[i, j] = t[i, j] * n1[i] - s[i, j] * n2[i]
             z2[i, j] = t[i, j] * n2[i] + s[i, j] * n1[i]
@@ -168,12 +168,12 @@ def moments(z1, z2, w, delta, degree):
                     float(delta), int(degree), exps[:, 0].copy(), exps[:, 1].copy())
 
 
-@nb.njit(parallel=True, cache=True)
+@nb.njit(cache=True)
 def _moments(z1, z2, w, delta, degree, ea, eb):
     m, q = z1.shape
     nm = ea.shape[0]
     out = np.zeros((m, nm))
-    for i in nb.prange(m):
+    for i in range(m):
         p1 = np.empty(degree + 1)
         p2 = np.empty(degree + 1)
         acc = np.zeros(nm)

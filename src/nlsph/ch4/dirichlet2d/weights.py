@@ -35,13 +35,15 @@ def _inside(region, y1, y2, x1, x2, n1, n2, delta):
     return t < np.sqrt(delta * delta - s * s)
 
 
-@nb.njit(parallel=True, cache=True)
+# Serial kernels (no parallel=True): every rule runs its jobs on one thread (issue 9),
+# and the parallel variants took 14 s instead of 6 s to compile in a fresh clone.
+@nb.njit(cache=True)
 def base_weights(region, X, Z, h, delta, q):
     """Area of cell(x + z) ∩ region(x) for nodes X (m, 2) and offsets Z (k, 2), by q x q midpoints."""
     m, k = X.shape[0], Z.shape[0]
     out = np.zeros((m, k))
     a = h / q
-    for i in nb.prange(m):
+    for i in range(m):
         x1, x2 = X[i, 0], X[i, 1]
         r = np.sqrt(x1 * x1 + x2 * x2)
         n1, n2 = (x1 / r, x2 / r) if r > 0 else (1.0, 0.0)
@@ -60,7 +62,7 @@ def base_weights(region, X, Z, h, delta, q):
     return out
 
 
-@nb.njit(parallel=True, cache=True)
+@nb.njit(cache=True)
 def _fit(W0, Z, M, ea, eb, delta):
     m, k = W0.shape
     nm = ea.shape[0]
@@ -70,7 +72,7 @@ def _fit(W0, Z, M, ea, eb, delta):
     for a in range(nm):
         for j in range(k):
             V[j, a] = (Z[j, 0] / delta) ** ea[a] * (Z[j, 1] / delta) ** eb[a]
-    for i in nb.prange(m):
+    for i in range(m):
         w0 = W0[i]
         G = np.zeros((nm, nm))
         rhs = M[i].copy()
