@@ -126,8 +126,7 @@ def test_numpy_baseline_equals_compiled(model, kernel, scheme, R, local):
     h = 2 * math.pi / N
     R = experiments.PATHS[R](h) if isinstance(R, str) else R
     coef = experiments.source_coefficients(model, kernel, scheme, float(R), local)
-    # jittered start: on the uniform start R = 4h is an exact tie d_4 = R, decided by the
-    # last bit of atan2 (np.arctan2 and libm differ by one ulp at some points)
+    # jittered start (the uniform one, with its exact ties on delta = 4h, is tested below)
     x0 = h * (np.arange(N) + 0.1 * np.sin(np.arange(N)))
     args = (x0, np.cos(x0), 60, 0.25 * h / 2, 1 if model == "I" else 2, scheme, R,
             get_kernel(kernel).code, sources.MU, coef, sources.FIELDS)
@@ -136,6 +135,29 @@ def test_numpy_baseline_equals_compiled(model, kernel, scheme, R, local):
     assert c == cb
     assert np.abs(x - xb).max() < 1e-14
     assert np.abs(u - ub).max() < 1e-12 * np.abs(u).max()
+
+
+@pytest.mark.parametrize("model,kernel,scheme", [("I", "singular", 1), ("I", "bspline_onesided", 2),
+                                                 ("II", "bspline", 1)])
+def test_ties_on_the_4h_path_do_not_depend_on_rounding(model, kernel, scheme):
+    # Uniform start, delta = 4h: the fourth neighbour sits at distance R to rounding.
+    # Counted by d <= R (1 + TIE), the run must not care how the positions round: the
+    # NumPy twin (np.arctan2, one ulp off schemes.atan2 at some points) and a start
+    # shifted by a few ulp give the same neighbour counts and the same answer to
+    # rounding.  With a bare d <= R they differed at 1e-5 (and the counts differed).
+    N = 160
+    h = 2 * math.pi / N
+    R = experiments.PATHS["4h"](h)
+    coef = experiments.source_coefficients(model, kernel, scheme, float(R), False)
+    x0 = h * np.arange(N)
+    run = lambda x, f=simulate: f(x, np.cos(x), 40, 0.25 * h / 2, 1 if model == "I" else 2, scheme, R,
+                                  get_kernel(kernel).code, sources.MU, coef, sources.FIELDS)
+    x, u, c, *_ = run(x0)
+    xb, ub, cb = run(x0, simulate_numpy)
+    xs, us, cs, *_ = run(x0 + 4 * np.spacing(x0) * (-1) ** np.arange(N))
+    assert c == cb == cs
+    assert np.abs(u - ub).max() < 1e-12 * np.abs(u).max()
+    assert np.abs(u - us).max() < 1e-12 * np.abs(u).max()
 
 
 _CACHE_PROBE = """

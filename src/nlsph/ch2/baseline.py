@@ -5,10 +5,10 @@ One forward-Euler step is a handful of (n, L) arrays: neighbour offsets k = 1..L
 cell integrals, masked sums.  Same inputs and outputs as ``schemes.simulate``;
 the answers agree with it to rounding (about 1e-13 relative after a run).
 
-Exception: where a neighbour distance ties the support radius exactly (delta = 4h
-on the uniform initial grid), the neighbour count is decided by the last bit of
-the positions, and ``np.arctan2`` differs from ``schemes.atan2`` of the compiled
-code by one ulp at some points; the two then differ at the 1e-5 level.
+A neighbour at distance d counts as inside when d <= R (1 + TIE), as in the compiled
+code: on the uniform start of the delta = 4h path the fourth neighbour ties R exactly,
+and ``np.arctan2`` and ``schemes.atan2`` differ by one ulp at some positions, which
+with a bare d <= R changed the neighbour counts and the answers at the 1e-5 level.
 """
 
 from __future__ import annotations
@@ -16,6 +16,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from .schemes import TIE
 
 TWO_PI = 2.0 * math.pi
 
@@ -61,7 +63,7 @@ def _source(c, sn, t, coef, side):
 
 
 def _counts(xe, n, direction, R):
-    # neighbours i = j + direction k with |x_i - x_j| <= R: max(count, 1), at most n - 1,
+    # neighbours i = j + direction k with |x_i - x_j| <= R (1 + TIE): max(count, 1), at most n - 1,
     # by the comparison the compiled schemes make (searchsorted only bounds the block)
     xj = xe[n:2 * n]
     jm = np.arange(n, 2 * n)
@@ -72,7 +74,7 @@ def _counts(xe, n, direction, R):
     kmax = int(min(n - 1, max(1, est.max() + 2)))
     k = np.arange(1, kmax + 1)[None, :]
     d = direction * (xe[jm[:, None] + direction * k] - xj[:, None])
-    return np.maximum((d <= R).sum(axis=1), 1)
+    return np.maximum((d <= R * (1.0 + TIE)).sum(axis=1), 1)
 
 
 def simulate_numpy(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):

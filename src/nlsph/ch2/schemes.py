@@ -28,7 +28,15 @@ TWO_PI = 2.0 * math.pi
 # source compiled fresh and loaded from numba's cache gave answers 2e-14 apart (and a
 # result depended on the state of the cache a job started from).  "reassoc" alone lets
 # the sums vectorise; the others do not change the order of the operations.
-FAST = {"nnan", "ninf", "nsz", "arcp", "afn", "reassoc"}      # a set (numba rejects frozenset)
+FAST = {"nnan", "ninf", "nsz", "arcp", "afn", "reassoc"}      # a set: numba rejects a frozenset
+
+# A neighbour at distance d counts as inside the horizon R when d <= R (1 + TIE).  On the
+# uniform start of the delta = 4h path the fourth neighbour sits exactly at R, and with
+# a bare d <= R the last bit of each computed position decided, particle by particle,
+# whether it was in: errors moved by 4e-5 and a CFL threshold by 5 % between two
+# equally valid roundings.  1e-12 R is far above the rounding of a distance (1e-15)
+# and far below any spacing.  The kernels themselves (P, F) still end at R.
+TIE = 1e-12
 
 
 @numba.njit(cache=True, inline="always")
@@ -186,17 +194,18 @@ def model1_weights(xe, m, s, R, code, W):
     """Model I weights W^L_{k,j} (thesis eq. 2.5) of the particle at xe[m], upwind side s.
 
     s = +1 uses the left neighbours xe[m - k] (c_hat > 0), s = -1 the right ones.
-    Writes W[k-1] for k = 1..L(j) and returns L(j) = max(max{l: d_l <= R}, 1).
+    Writes W[k-1] for k = 1..L(j) and returns L(j) = max(max{l: d_l <= R (1 + TIE)}, 1).
     W_k d_k = P(d_k) - P(d_{k-1}) with P the first-moment cdf, and P(R) = 1 for k = L,
     so sum_k d_k W_k = 1 (Remark 2) and W_1 = 1/d_1 when d_1 > R (Remark 1)."""
     n = W.size
     xj = xe[m]
     prev = 0.0
+    Rc = R * (1.0 + TIE)
     d = s * (xj - xe[m - s])
     k = 1
     while True:
         dn = s * (xj - xe[m - s * (k + 1)]) if k < n - 1 else np.inf
-        last = not (d <= R and dn <= R)
+        last = not (d <= Rc and dn <= Rc)
         P = 1.0 if last else moment_cdf(d, R, code)
         W[k - 1] = (P - prev) / d
         prev = P
@@ -217,11 +226,12 @@ def model2_weights(xe, m, s, R, W):
     xj = xe[m]
     FR = antisym_cdf(R, R)
     prev = 0.0
+    Rc = R * (1.0 + TIE)
     d = s * (xe[m + s] - xj)
     k = 1
     while True:
         dn = s * (xe[m + s * (k + 1)] - xj) if k < n - 1 else np.inf
-        last = not (d <= R and dn <= R)
+        last = not (d <= Rc and dn <= Rc)
         F = FR if last else antisym_cdf(d, R)
         W[k - 1] = s * (F - prev)
         prev = F
@@ -235,16 +245,17 @@ def model2_weights(xe, m, s, R, W):
 def _window(xe, m, n, xj, R, lo, hi):
     """Move the neighbour window of particle m (entry m of xe) on from the previous one.
 
-    lo: smallest index with xj - xe[lo] <= R, hi: largest with -(xj - xe[hi]) <= R,
+    lo: smallest index with xj - xe[lo] <= R (1 + TIE), hi: largest with -(xj - xe[hi]) <= R (1 + TIE),
     each at most n - 1 entries from m (the cap k < n - 1 of ``model1_weights``).  The
     particles are ordered, so both only move up from particle to particle."""
+    Rc = R * (1.0 + TIE)
     lo = max(lo, m - (n - 1))
-    while lo < m and not xj - xe[lo] <= R:
+    while lo < m and not xj - xe[lo] <= Rc:
         lo += 1
-    while lo > m - (n - 1) and xj - xe[lo - 1] <= R:
+    while lo > m - (n - 1) and xj - xe[lo - 1] <= Rc:
         lo -= 1
     hi = max(hi, m)
-    while hi < m + (n - 1) and -(xj - xe[hi + 1]) <= R:
+    while hi < m + (n - 1) and -(xj - xe[hi + 1]) <= Rc:
         hi += 1
     return lo, hi
 
@@ -257,11 +268,12 @@ def _no_second_neighbour(xe, n, R):
     vectorises.  The tests are those of ``_window``."""
     if n < 3:
         return False
+    Rc = R * (1.0 + TIE)
     far = True
     for j in range(n):
         m = n + j
         xj = xe[m]
-        far &= (not xj - xe[m - 2] <= R) and (not -(xj - xe[m + 2]) <= R)
+        far &= (not xj - xe[m - 2] <= Rc) and (not -(xj - xe[m + 2]) <= Rc)
     return far
 
 
