@@ -153,3 +153,16 @@ def test_inline_value_errors_name_the_expression(results):
         summary.update_blocks("<!--v orders(\"nope\") -->1<!--/v-->", results)
     with pytest.raises(ValueError, match="unmatched inline-value markers"):
         summary.update_blocks("<!--v orders(\"demo_rates\") -->1", results)
+
+
+def test_inline_record_reads_a_json_beside_the_results(results):
+    # a run outside the archive (make test-slurm) is quoted from the record it wrote
+    note = results.parent / "workflow" / "notes" / "run.json"
+    note.parent.mkdir(parents=True, exist_ok=True)
+    note.write_text('{"jobs_completed": 118, "comparison": {"variables": 632}}')
+    text = ('<!--v record("workflow/notes/run.json")["jobs_completed"] -->0<!--/v--> jobs, '
+            '<!--v record("workflow/notes/run.json")["comparison"]["variables"] -->0<!--/v--> variables')
+    plain = summary.INLINE_RE.sub(lambda m: m["body"], summary.update_blocks(text, results))
+    assert plain == "118 jobs, 632 variables"
+    with pytest.raises(ValueError, match="missing.json"):
+        summary.update_blocks('<!--v record("workflow/notes/missing.json") -->0<!--/v-->', results)

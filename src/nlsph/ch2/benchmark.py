@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pandas as pd
@@ -23,6 +24,8 @@ def benchmark_table(paths, out_csv) -> pd.DataFrame:
         df["n_steps"] = df["N"].map(dict(zip(ds.N.values, ds.n_steps.values))) \
             if "n_steps" in ds else None
         df.insert(0, "experiment", name)
+        if "model" not in df:                  # one-model experiments (model1_*, model2_*): from the config
+            df["model"] = json.loads(ds.attrs.get("config_json", "{}")).get("model")
         # Model II of the comparison is read from model2_ac, not recomputed
         df["reused"] = (df["model"] == "II") & ds.attrs.get("model_II_from", "").startswith(
             "reused") if "model" in df else False
