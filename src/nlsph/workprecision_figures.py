@@ -32,6 +32,9 @@ def work_precision(ds):
     ax.legend(fontsize=6, ncol=2)
     title = ds.attrs.get("family", "")
     ax.set_title(f"Work-precision: {title}" if title else "Work-precision")
-    caption(fig, f"dashed: baseline ({ds.attrs.get('baseline', 'none')}) on the same levels; "
+    nb = np.isfinite(ds.baseline_time_s.values).sum(axis=-1)
+    where = ("on the same levels" if nb.min() == ds.sizes["level"] else
+             f"on {int(nb.max())} of {ds.sizes['level']} levels" if nb.max() else "not run")
+    caption(fig, f"x, dashed: baseline ({ds.attrs.get('baseline', 'none')}) {where}, same error; "
                  f"{ds.attrs.get('repeats', '?')} timed repetitions per point")
     return fig

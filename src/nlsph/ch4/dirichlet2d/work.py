@@ -15,6 +15,9 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
                    baseline_repeats=None):
     """Error and wall time of assembly + solve per (method, delta) on h = delta/(2 h_ratio).
 
+    Each method is run once untimed on the first delta before its timed calls (its
+    first call loads the compiled kernels from numba's cache, or compiles them).
+
     Parameters
     ----------
     deltas : sequence of float
@@ -38,6 +41,7 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
         NaN where the baseline was not run.
     """
     rows = []
+    warm = set()
     for d in deltas:
         N = int(round(8 * h_ratio / d))
         for meth in methods:
@@ -45,6 +49,9 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
                 D = Discretization(meth, d, N)
                 return D, D.solve(mf.source(D.x[:, 0], D.x[:, 1]))
 
+            if meth not in warm:        # the first call of a method loads its compiled kernels
+                fast()
+                warm.add(meth)
             t, spread, (D, u) = median_time(fast, repeats)
             row = dict(method=meth, delta=float(d), N=N, n_unknowns=int(D.idx.size),
                        error=float(np.abs(u - mf.exact(D.x[:, 0], D.x[:, 1])).max()),
