@@ -12,10 +12,10 @@ import pytest
 from nlsph.ch2 import runs as experiments, sources   # experiments is a package of modules since b996f29
 from nlsph.ch2.baseline import simulate_numpy
 from nlsph.ch2.kernels import get_kernel
-from nlsph.ch2.schemes import _model1_update, _model2_update, model1_weights, model2_weights, simulate
+from nlsph.ch2.schemes import FAST, _model1_update, _model2_update, model1_weights, model2_weights, simulate
 
 
-@numba.njit(cache=True, fastmath=True)
+@numba.njit(cache=True, fastmath=FAST)
 def _model1_update_unfused(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     # weights into a buffer (model1_weights), then the update: the pre-fusion kernel
     n = cx.size
@@ -59,7 +59,7 @@ def test_fused_model1_update_equals_unfused(code, scheme, R):
     assert np.abs(a - b).max() <= 1e-15 * np.abs(b).max()
 
 
-@numba.njit(cache=True, fastmath=True)
+@numba.njit(cache=True, fastmath=FAST)
 def _model2_update_reference(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     # weights into a buffer (model2_weights), then the sums: the kernel before the index window
     c0, c2, b1 = fields[0], fields[1], fields[2]
@@ -174,8 +174,10 @@ print(repr([runs.simulate_run(*c, 0.25, 1.0, False)["error"] for c in cases]))
 def test_results_do_not_depend_on_numba_cache_state(tmp_path):
     # A job compiles the kernels or loads them from the shared numba cache, depending on
     # what ran before it (a SLURM run starts empty).  With fastmath "contract" the two
-    # gave errors 2e-14 apart (fused multiply-adds formed in one and not the other); the
-    # flags in schemes.FAST must give the same bits either way.
+    # gave errors 2e-14 apart (fused multiply-adds formed in one and not the other), and
+    # with "reassoc" still 2e-14 in Model I scheme 2 once simulate() had grown (the
+    # vectorised sums split differently); the flags in schemes.FAST must give the same
+    # bits either way.
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"),
                PYTHONPATH=os.pathsep.join([str(Path(__file__).parents[1] / "src"),
                                            os.environ.get("PYTHONPATH", "")]))

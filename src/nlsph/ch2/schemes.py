@@ -23,12 +23,15 @@ import numpy as np
 
 TWO_PI = 2.0 * math.pi
 
-# fastmath for the neighbour sums, without "contract": whether LLVM fuses a multiply
-# and an add into one FMA depends on where a function is inlined, so with it the same
-# source compiled fresh and loaded from numba's cache gave answers 2e-14 apart (and a
-# result depended on the state of the cache a job started from).  "reassoc" alone lets
-# the sums vectorise; the others do not change the order of the operations.
-FAST = {"nnan", "ninf", "nsz", "arcp", "afn", "reassoc"}      # a set: numba rejects a frozenset
+# fastmath for the neighbour sums, without "contract" and "reassoc": whether LLVM fuses
+# a multiply and an add into one FMA, and how it splits a reassociated sum across vector
+# lanes, depend on where a function is inlined, so with them the same source compiled
+# fresh and loaded from numba's cache gave answers 2e-14 apart (a result depended on the
+# state of the cache a job started from; test_results_do_not_depend_on_numba_cache_state).
+# The sums are therefore added in source order and do not vectorise: about 2x slower on
+# many neighbours (Model I 0.94 -> 2.0 ns per interaction, Model II 1.8 -> 3.6).
+# "arcp" (a / R as a * (1/R) for the loop-invariant R) is kept: another 1.8x.
+FAST = {"nnan", "ninf", "nsz", "arcp", "afn"}      # a set: numba rejects a frozenset
 
 # A neighbour at distance d counts as inside the horizon R when d <= R (1 + TIE).  On the
 # uniform start of the delta = 4h path the fourth neighbour sits exactly at R, and with
@@ -280,8 +283,8 @@ def _no_second_neighbour(xe, n, R):
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _model1_inner(xe, ue, be, che, lo, hi, s, xj, uj, bj, chj, R, code, scheme):
     # sum over the neighbours i in [lo, hi) but the farthest: W = (P(d) - P(d_prev)) / d with
-    # d_prev the distance of the next closer one, i + s (P(0) = 0).  Countable, unit stride
-    # and a pure reduction, so it vectorises (fastmath reassociates the sum).
+    # d_prev the distance of the next closer one, i + s (P(0) = 0).  Countable and unit
+    # stride; the sum is in source order (no reassociation: see FAST).
     # unsigned indices: no wrap-around test for negative ones, which would turn the loads into gathers
     acc = 0.0
     for k in range(lo, hi):
@@ -341,7 +344,7 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
         lo, hi = _window(xe, m, n, xj, R, lo, hi)
         L = max(m - lo if s == 1 else hi - m, 1)
         a, b = (m - L + 1, m) if s == 1 else (m + 1, m + L)
-        # the constants select one specialised (vectorised) loop each
+        # the constants select one specialised loop each
         if b <= a:
             acc = 0.0
         elif code == 0:
@@ -393,8 +396,8 @@ def _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1
     # neighbour, at Fb[k - off] for k in [m - Kl + 1, m + Kr) (F(0) = 0 at k = m); then
     # W = s (F(d) - F(d_prev)) with d_prev the distance of the next closer one, k - s.
     # Countable, unit stride (unsigned indices: no wrap-around test, which would turn
-    # vector loads into gathers) and pure reductions, so the loops vectorise (fastmath
-    # reassociates the sums).  A rest of r = (hi - lo) % TAIL >= 5 neighbours is summed
+    # vector loads into gathers) and pure reductions (in source order: see FAST; they
+    # vectorised while fastmath could reassociate them).  A rest of r = (hi - lo) % TAIL >= 5 neighbours is summed
     # as a fixed block of TAIL that overlaps the main loop, the overlap masked to zero,
     # instead of a scalar remainder loop.
     off = m - Kl + 1
