@@ -28,8 +28,10 @@ TWO_PI = 2.0 * math.pi
 # lanes, depend on where a function is inlined, so with them the same source compiled
 # fresh and loaded from numba's cache gave answers 2e-14 apart (a result depended on the
 # state of the cache a job started from; test_results_do_not_depend_on_numba_cache_state).
-# The sums are therefore added in source order and do not vectorise: about 2x slower on
-# many neighbours (Model I 0.94 -> 2.0 ns per interaction, Model II 1.8 -> 3.6).
+# The sums are therefore added in the code's order.  Model I forms its terms in an
+# elementwise loop (which vectorises) and adds them in eight fixed lanes (``_lane_sum``):
+# 0.94 -> 1.2 ns per interaction; Model II adds in source order and does not vectorise,
+# 1.8 -> 3.6 ns (the same terms-then-lanes form measured no faster there).
 # "arcp" (a / R as a * (1/R) for the loop-invariant R) is kept: another 1.8x.
 FAST = {"nnan", "ninf", "nsz", "arcp", "afn"}      # a set: numba rejects a frozenset
 
@@ -40,6 +42,28 @@ FAST = {"nnan", "ninf", "nsz", "arcp", "afn"}      # a set: numba rejects a froz
 # equally valid roundings.  1e-12 R is far above the rounding of a distance (1e-15)
 # and far below any spacing.  The kernels themselves (P, F) still end at R.
 TIE = 1e-12
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _lane_sum(buf, n):
+    """sum of buf[:n] in eight lanes (lane q: q, q + 8, ...; the rest in lane 0), added
+    in a fixed order: the order is the code's, and the lanes vectorise."""
+    a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = 0.0
+    k = 0
+    while k + 8 <= n:
+        a0 += buf[np.uint64(k)]
+        a1 += buf[np.uint64(k + 1)]
+        a2 += buf[np.uint64(k + 2)]
+        a3 += buf[np.uint64(k + 3)]
+        a4 += buf[np.uint64(k + 4)]
+        a5 += buf[np.uint64(k + 5)]
+        a6 += buf[np.uint64(k + 6)]
+        a7 += buf[np.uint64(k + 7)]
+        k += 8
+    while k < n:
+        a0 += buf[np.uint64(k)]
+        k += 1
+    return ((a0 + a1) + (a2 + a3)) + ((a4 + a5) + (a6 + a7))
 
 
 @numba.njit(cache=True, inline="always")
@@ -281,21 +305,23 @@ def _no_second_neighbour(xe, n, R):
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _model1_inner(xe, ue, be, che, lo, hi, s, xj, uj, bj, chj, R, code, scheme):
+def _model1_inner(xe, ue, be, che, lo, hi, s, xj, uj, bj, chj, R, code, scheme, buf):
     # sum over the neighbours i in [lo, hi) but the farthest: W = (P(d) - P(d_prev)) / d with
-    # d_prev the distance of the next closer one, i + s (P(0) = 0).  Countable and unit
-    # stride; the sum is in source order (no reassociation: see FAST).
+    # d_prev the distance of the next closer one, i + s (P(0) = 0).  The terms first, into
+    # buf (an elementwise loop: it vectorises without reassociation), then their sum in
+    # eight lanes (lane q: terms q, q + 8, ...; the rest in lane 0) added in a fixed order,
+    # so every addition is in the code's order (see FAST).
     # unsigned indices: no wrap-around test for negative ones, which would turn the loads into gathers
-    acc = 0.0
+    n = hi - lo
     for k in range(lo, hi):
         i, ip = np.uint64(k), np.uint64(k + s)
         d = s * (xj - xe[i])
         Wk = (moment_cdf(d, R, code) - moment_cdf(s * (xj - xe[ip]), R, code)) / d
         if scheme == 1:
-            acc += (chj * uj - che[i] * ue[i]) * Wk
+            buf[np.uint64(k - lo)] = (chj * uj - che[i] * ue[i]) * Wk
         else:
-            acc += ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * Wk
-    return acc
+            buf[np.uint64(k - lo)] = ((bj - be[i]) * uj + chj * uj - che[i] * ue[i]) * Wk
+    return _lane_sum(buf, n)
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
@@ -337,6 +363,7 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
         return n
     count = 0
     lo, hi = n, n
+    buf = np.empty(n)                          # the terms of one particle's sum
     for j in range(n):
         m = n + j
         s = 1 if side[j] == 0 else -1          # side 0: c_hat > 0, upwind neighbours on the left
@@ -349,14 +376,14 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
             acc = 0.0
         elif code == 0:
             if scheme == 1:
-                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 0, 1)
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 0, 1, buf)
             else:
-                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 0, 2)
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 0, 2, buf)
         else:
             if scheme == 1:
-                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 1, 1)
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 1, 1, buf)
             else:
-                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 1, 2)
+                acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 1, 2, buf)
         i = m - s * L                          # the farthest: P(d_L) := P(R) = 1
         d = s * (xj - xe[i])
         Pp = moment_cdf(s * (xj - xe[i + s]), R, code) if L > 1 else 0.0      # P(d_0) = 0
