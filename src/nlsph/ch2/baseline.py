@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from .schemes import TIE
+from .schemes import cutoff
 
 TWO_PI = 2.0 * math.pi
 
@@ -74,7 +74,7 @@ def _counts(xe, n, direction, R):
     kmax = int(min(n - 1, max(1, est.max() + 2)))
     k = np.arange(1, kmax + 1)[None, :]
     d = direction * (xe[jm[:, None] + direction * k] - xj[:, None])
-    return np.maximum((d <= R * (1.0 + TIE)).sum(axis=1), 1)
+    return np.maximum((d <= cutoff(R)).sum(axis=1), 1)
 
 
 def simulate_numpy(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields):

@@ -44,6 +44,12 @@ FAST = {"nnan", "ninf", "nsz", "arcp", "afn"}      # a set: numba rejects a froz
 TIE = 1e-12
 
 
+@numba.njit(cache=True, inline="always")
+def cutoff(R):
+    """The largest distance counted as a neighbour of horizon R: R (1 + TIE)."""
+    return R * (1.0 + TIE)
+
+
 @numba.njit(cache=True, error_model="numpy")
 def _lane_sum(buf, n):
     """sum of buf[:n] in eight lanes (lane q: q, q + 8, ...; the rest in lane 0), added
@@ -227,7 +233,7 @@ def model1_weights(xe, m, s, R, code, W):
     n = W.size
     xj = xe[m]
     prev = 0.0
-    Rc = R * (1.0 + TIE)
+    Rc = cutoff(R)
     d = s * (xj - xe[m - s])
     k = 1
     while True:
@@ -253,7 +259,7 @@ def model2_weights(xe, m, s, R, W):
     xj = xe[m]
     FR = antisym_cdf(R, R)
     prev = 0.0
-    Rc = R * (1.0 + TIE)
+    Rc = cutoff(R)
     d = s * (xe[m + s] - xj)
     k = 1
     while True:
@@ -275,7 +281,7 @@ def _window(xe, m, n, xj, R, lo, hi):
     lo: smallest index with xj - xe[lo] <= R (1 + TIE), hi: largest with -(xj - xe[hi]) <= R (1 + TIE),
     each at most n - 1 entries from m (the cap k < n - 1 of ``model1_weights``).  The
     particles are ordered, so both only move up from particle to particle."""
-    Rc = R * (1.0 + TIE)
+    Rc = cutoff(R)
     lo = max(lo, m - (n - 1))
     while lo < m and not xj - xe[lo] <= Rc:
         lo += 1
@@ -295,7 +301,7 @@ def _no_second_neighbour(xe, n, R):
     vectorises.  The tests are those of ``_window``."""
     if n < 3:
         return False
-    Rc = R * (1.0 + TIE)
+    Rc = cutoff(R)
     far = True
     for j in range(n):
         m = n + j
@@ -413,9 +419,6 @@ def _model2_term(xi, Fi, Fp, ui, chi, shi, s, xj, uj, cj, sj, c0, c2, b1):
     return chm * (uj + ui) * Wk, bm * Wk, (ui - uj) / dx * Wk, dx * Wk
 
 
-TAIL = 8      # vector width x interleave of the loops below (AVX2/AVX-512: 4 doubles x 2)
-
-
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1):
     # Sums A, B, D, N over the neighbours of both sides but the farthest of each, and
@@ -423,10 +426,7 @@ def _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1
     # neighbour, at Fb[k - off] for k in [m - Kl + 1, m + Kr) (F(0) = 0 at k = m); then
     # W = s (F(d) - F(d_prev)) with d_prev the distance of the next closer one, k - s.
     # Countable, unit stride (unsigned indices: no wrap-around test, which would turn
-    # vector loads into gathers) and pure reductions (in source order: see FAST; they
-    # vectorised while fastmath could reassociate them).  A rest of r = (hi - lo) % TAIL >= 5 neighbours is summed
-    # as a fixed block of TAIL that overlaps the main loop, the overlap masked to zero,
-    # instead of a scalar remainder loop.
+    # vector loads into gathers); the sums are in source order (see FAST).
     off = m - Kl + 1
     for k in range(off, m + Kr):
         Fb[np.uint64(k - off)] = antisym_cdf(abs(xe[np.uint64(k)] - xj), R)
@@ -437,11 +437,7 @@ def _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1
     Nj = 0.0
     for s in (1, -1):
         lo, hi = (m + 1, m + Kr) if s == 1 else (off, m)
-        n = hi - lo
-        main = lo + (n // TAIL) * TAIL
-        if n < TAIL or n - (main - lo) < 5:       # a short rest is cheaper as scalars
-            main = hi
-        for k in range(lo, main):
+        for k in range(lo, hi):
             i, q, qp = np.uint64(k), np.uint64(k - off), np.uint64(k - off - s)
             a, b, d, w = _model2_term(xe[i], Fb[q], Fb[qp], ue[i], che[i], she[i], s, xj, uj, cj, sj,
                                       c0, c2, b1)
@@ -449,17 +445,6 @@ def _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1
             B += b
             D += d
             Nj += w
-        if main < hi:
-            for p in range(TAIL):
-                k = hi - TAIL + p
-                i, q, qp = np.uint64(k), np.uint64(k - off), np.uint64(k - off - s)
-                a, b, d, w = _model2_term(xe[i], Fb[q], Fb[qp], ue[i], che[i], she[i], s, xj, uj, cj, sj,
-                                          c0, c2, b1)
-                keep = k >= main
-                A += a if keep else 0.0
-                B += b if keep else 0.0
-                D += d if keep else 0.0
-                Nj += w if keep else 0.0
     return A, B, D, Nj, Fb[Kl + Kr - 2], Fb[0]
 
 

@@ -197,8 +197,9 @@ def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=Non
 
 
 def skew_norm(A, V):
-    """||diag(V) A - (diag(V) A)^T||_F.  Adding a diagonal to A leaves it unchanged, bit
-    for bit (the diagonal cancels exactly and the off-diagonal entries are A's)."""
+    """||diag(V) A - (diag(V) A)^T||_F.  Adding a diagonal to A leaves it unchanged up to
+    the order of the norm's sum (the diagonal cancels exactly and the off-diagonal
+    entries are A's)."""
     M = sp.diags(V) @ A
     return float(spla.norm(M - M.T))
 
