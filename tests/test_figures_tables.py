@@ -469,3 +469,33 @@ def test_fig4_error_1d_plots_the_dataset():
     assert any(np.array_equal(y, e[2] / 40) for y in ys)
     assert np.array_equal(_line(ax, r"proposed, $u=e^x$ (both routes)").get_ydata(),
                           ds.error_inhomogeneous.sel(kernel="constant", route="modified_gradient").values)
+
+
+def test_log_tick_labels_are_plain_text_powers_of_ten():
+    from nlsph.plotting import power_of_ten
+
+    assert [power_of_ten(v) for v in (1e-3, 1.0, 10.0, 100.0, 2e-3, 0.5, 1e-12)] == [
+        "10\u207b\u00b3", "1", "10", "10\u00b2", "2\u00d710\u207b\u00b3", "5\u00d710\u207b\u00b9",
+        "10\u207b\u00b9\u00b2"]
+    assert power_of_ten(0.0) == power_of_ten(-1.0) == power_of_ten(np.nan) == ""
+
+
+def test_save_replaces_only_the_default_log_formatter_and_solves_the_layout_once(tmp_path, monkeypatch):
+    from matplotlib.ticker import FuncFormatter, ScalarFormatter
+
+    from nlsph import plotting
+
+    fig, (a, b) = plt.subplots(1, 2, layout="constrained")
+    a.loglog([1e-3, 1.0], [1e-4, 1.0])
+    b.plot([0, 1], [0, 1])
+    b.set_yscale("log")
+    b.yaxis.set_major_formatter(ScalarFormatter())          # a figure's own choice is kept
+    calls = []
+    engine = fig.get_layout_engine()
+    monkeypatch.setattr(engine, "execute", lambda f, _e=engine.execute: calls.append(1) or _e(f))
+    plotting.save(fig, tmp_path / "f.pdf", tmp_path / "f.png")
+    assert (tmp_path / "f.pdf").stat().st_size > 0 and (tmp_path / "f.png").stat().st_size > 0
+    assert isinstance(a.xaxis.get_major_formatter(), FuncFormatter)
+    assert isinstance(b.yaxis.get_major_formatter(), ScalarFormatter)
+    assert isinstance(b.xaxis.get_major_formatter(), ScalarFormatter)
+    assert len(calls) == 1                                   # the PDF reuses the PNG's layout
