@@ -117,3 +117,25 @@ def test_2d_level_symmetry_and_variants():
     assert np.isfinite(e.values).all()
     assert float(e.sel({"method": "morris_radial"})) != float(e.sel({"method": "morris"}))
     assert float(ds.max_ratio.sel({"layout": "uniform", "method": "morris"})) > 1.0
+
+
+def test_shared_pieces_give_the_same_matrices_and_count_in_the_boundary_time():
+    # a particle set computes the ghost search and the proposed geometry once for all methods;
+    # the matrices are those assemble builds alone, and their time is booked to each method
+    N, delta = 40, 0.4
+    X, V = lo.particles_2d(N, 0.2, np.random.default_rng(1))
+    Y, VY = lo.ghosts_2d(N, delta)
+    k = lo.get_kernel(2, "linear")
+    c = lo.lattice_normalization(k, delta, lo.L_BOX / N)
+    geom = sc.Hole2D()
+    bulk = sc.bulk_matrix(X, V, delta, k, c, geom)
+    ghosts = sc.ghost_pairs(X, Y, VY, delta, k, c, geom)
+    prop = sc.proposed_geometry(X, delta, geom, bulk)
+    for m in sc.METHODS_2D:
+        alone = sc.assemble(m, X, V, Y, VY, delta, k, c, geom, bulk)
+        shared = sc.assemble(m, X, V, Y, VY, delta, k, c, geom, bulk, ghosts, prop)
+        assert (alone.A != shared.A).nnz == 0, m
+        piece = prop.time if m.startswith("proposed") else ghosts.time
+        assert shared.time_boundary >= piece > 0, m
+        if m.startswith("proposed"):
+            assert shared.time_distances == prop.time

@@ -122,6 +122,7 @@ def _one_set(dim, cfg, d, N, layout, seed, methods, kernel, problem, continuum):
     bulk = sc.bulk_matrix(X, V, d, kernel, c, geom)
     ghosts = sc.ghost_pairs(X, Y, VY, d, kernel, c, geom)       # shared by constant and the Morris variants
     bulk_skew = sc.skew_norm(bulk[0], V)     # theirs: they add a diagonal to the bulk matrix
+    proposed = sc.proposed_geometry(X, d, geom, bulk) if any(m.startswith("proposed") for m in methods) else None
     layer = geom.layer(X, d)
     out = {}
     M0 = None
@@ -129,7 +130,7 @@ def _one_set(dim, cfg, d, N, layout, seed, methods, kernel, problem, continuum):
         # the proposed matrices are nonsymmetric: precondition them with the constant extension
         M0 = sc.amg_preconditioner(sc.assemble("constant", X, V, Y, VY, d, kernel, c, geom, bulk, ghosts).A)
     for m in methods:
-        op = sc.assemble(m, X, V, Y, VY, d, kernel, c, geom, bulk, ghosts)
+        op = sc.assemble(m, X, V, Y, VY, d, kernel, c, geom, bulk, ghosts, proposed)
         t0 = time.perf_counter()
         r = {}
         if dim == 1:

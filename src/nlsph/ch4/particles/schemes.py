@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -121,13 +122,64 @@ def bulk_matrix(X, V, delta, kernel: RadialKernel, c, geom):
     return (sp.diags(np.asarray(W.sum(axis=1)).ravel()) - W).tocsr(), (i, j, z, wv)
 
 
-def ghost_pairs(X, Y, VY, delta, kernel: RadialKernel, c, geom):
-    """Interior-ghost pairs (i, j, z_ij) within delta and their weights c w(|z|) V_j."""
+class GhostPairs(NamedTuple):
+    """Interior-ghost pairs (gi, gj, gz = Y_gj - X_gi) within delta, their weights
+    wg = c w(|gz|) V_gj, and the time their search took (s)."""
+
+    gi: np.ndarray
+    gj: np.ndarray
+    gz: np.ndarray
+    wg: np.ndarray
+    time: float
+
+
+def ghost_pairs(X, Y, VY, delta, kernel: RadialKernel, c, geom) -> GhostPairs:
+    """Interior-ghost pairs within delta and their weights (:class:`GhostPairs`)."""
+    ta = time.perf_counter()
     gi, gj, gz = neighbour_pairs(X, Y, delta, geom.box)
-    return gi, gj, gz, c * kernel(np.sqrt(np.sum(gz * gz, axis=1)), delta) * VY[gj]
+    wg = c * kernel(np.sqrt(np.sum(gz * gz, axis=1)), delta) * VY[gj]
+    return GhostPairs(gi, gj, gz, wg, time.perf_counter() - ta)
 
 
-def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=None, ghosts=None):
+@dataclass
+class ProposedGeometry:
+    """What (4.3)/(4.10) needs on one particle set, shared by ``proposed`` and
+    ``proposed_volfrac`` (they differ only in the weights phi of the pairs):
+    the layer particles, m_i, and for the pairs (i, j) within 2.3 delta of a layer
+    particle the squared cross distance s^2 and the distance l_ij to the far arc."""
+
+    lay: np.ndarray
+    m: np.ndarray
+    si: np.ndarray
+    sj: np.ndarray
+    s2: np.ndarray
+    ell: np.ndarray
+    time: float
+
+
+def proposed_geometry(X, delta, geom, bulk) -> ProposedGeometry:
+    """The normals n_i, m_i and far-arc lengths of the proposed closure (module docstring)."""
+    ta = time.perf_counter()
+    _, (i, j, z, wv) = bulk
+    n = len(X)
+    lay = np.flatnonzero(geom.layer(X, delta))
+    pos = -np.ones(n, dtype=np.int64)
+    pos[lay] = np.arange(lay.size)
+    sel = pos[i] >= 0
+    li, lz, lw = pos[i[sel]], z[sel], wv[sel]
+    mom = np.zeros((lay.size, X.shape[1]))
+    np.add.at(mom, li, lw[:, None] * lz)
+    m = np.linalg.norm(mom, axis=1)                  # sum_j V_j w_ij (x_j - x_i)·n_i
+    nrm = mom / np.where(m > 0, m, 1.0)[:, None]     # m = 0: symmetric discrete ball, no closure
+    si, sj, sz = neighbour_pairs(X[lay], X, 2.3 * delta, geom.box, self_pairs=True)
+    t = np.sum(sz * nrm[si], axis=1)
+    s2 = np.sum(sz * sz, axis=1) - t * t
+    far = np.sqrt(np.clip(delta**2 - s2, 0.0, None))
+    return ProposedGeometry(lay, m, si, sj, s2, far - t, time.perf_counter() - ta)
+
+
+def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=None, ghosts=None,
+             proposed=None):
     """Particle operator of ``method`` (see the module docstring).
 
     Parameters
@@ -140,45 +192,40 @@ def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=Non
     kernel, c
         Kernel and its lattice normalisation.
     geom : Wall1D or Hole2D
-    bulk, ghosts : tuple, optional
-        ``bulk_matrix(...)`` and ``ghost_pairs(...)``, computed once per particle set.
+    bulk, ghosts, proposed : optional
+        ``bulk_matrix(...)``, ``ghost_pairs(...)`` and ``proposed_geometry(...)``,
+        computed once per particle set. Their times count as if computed here:
+        ``time_boundary`` includes the ghost search or ``proposed_geometry``, and
+        ``time_distances`` of the proposed methods is the time of ``proposed_geometry``.
     """
     t0 = time.perf_counter()
     if bulk is None:
         bulk = bulk_matrix(X, V, delta, kernel, c, geom)
-    B, (i, j, z, wv) = bulk
+    B = bulk[0]
     t1 = time.perf_counter()
     n = len(X)
     t_dist, npairs, max_ratio = 0.0, 0, np.nan
+    shared = 0.0                # time of the pieces computed once per particle set and passed in
     if method in ("proposed", "proposed_volfrac"):
-        ta = time.perf_counter()
-        lay = np.flatnonzero(geom.layer(X, delta))
-        pos = -np.ones(n, dtype=np.int64)
-        pos[lay] = np.arange(lay.size)
-        sel = pos[i] >= 0
-        li, lz, lw = pos[i[sel]], z[sel], wv[sel]
-        mom = np.zeros((lay.size, X.shape[1]))
-        np.add.at(mom, li, lw[:, None] * lz)
-        m = np.linalg.norm(mom, axis=1)                  # sum_j V_j w_ij (x_j - x_i)·n_i
-        nrm = mom / np.where(m > 0, m, 1.0)[:, None]     # m = 0: symmetric discrete ball, no closure
-        si, sj, sz = neighbour_pairs(X[lay], X, 2.3 * delta, geom.box, self_pairs=True)
-        t = np.sum(sz * nrm[si], axis=1)
-        s2 = np.sum(sz * sz, axis=1) - t * t
-        far = np.sqrt(np.clip(delta**2 - s2, 0.0, None))
-        ell = far - t
+        g = proposed if proposed is not None else proposed_geometry(X, delta, geom, bulk)
+        shared = g.time if proposed is not None else 0.0
         if method == "proposed":
-            phi = ((s2 < delta**2) & (ell > 0)).astype(float)
+            phi = ((g.s2 < delta**2) & (g.ell > 0)).astype(float)
         else:
-            phi = np.clip(ell / V[sj] ** (1.0 / X.shape[1]) + 0.5, 0.0, 1.0) * (s2 < delta**2)
-        inI = (phi > 0) & (m[si] > 0)
-        si, sj, ell, phi = si[inI], sj[inI], ell[inI], phi[inI]
-        D = np.bincount(si, weights=phi * V[sj] * ell, minlength=lay.size)
-        t_dist = time.perf_counter() - ta
-        G = sp.csr_matrix(((m[si] / D[si]) * phi * V[sj], (lay[si], sj)), shape=(n, n))
+            phi = np.clip(g.ell / V[g.sj] ** (1.0 / X.shape[1]) + 0.5, 0.0, 1.0) * (g.s2 < delta**2)
+        inI = (phi > 0) & (g.m[g.si] > 0)
+        si, sj, ell, phi = g.si[inI], g.sj[inI], g.ell[inI], phi[inI]
+        D = np.bincount(si, weights=phi * V[sj] * ell, minlength=g.lay.size)
+        t_dist = g.time
+        G = sp.csr_matrix(((g.m[si] / D[si]) * phi * V[sj], (g.lay[si], sj)), shape=(n, n))
         A = (B + G).tocsr()
         npairs = int(si.size)
     elif method in ("constant", "morris", "morris_capped", "morris_radial"):
-        gi, gj, gz, wg = ghosts if ghosts is not None else ghost_pairs(X, Y, VY, delta, kernel, c, geom)
+        if ghosts is None:
+            ghosts = ghost_pairs(X, Y, VY, delta, kernel, c, geom)
+        else:
+            shared = ghosts.time
+        gi, gj, gz, wg = ghosts[:4]
         beta = np.ones_like(wg)
         if method != "constant":
             ta = time.perf_counter()
@@ -193,7 +240,7 @@ def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=Non
         npairs = int(gi.size)
     else:
         raise ValueError(f"method must be one of {METHODS_2D}, got {method!r}")
-    return ParticleOperator(A, t1 - t0, time.perf_counter() - t1, t_dist, npairs, max_ratio)
+    return ParticleOperator(A, t1 - t0, time.perf_counter() - t1 + shared, t_dist, npairs, max_ratio)
 
 
 def skew_norm(A, V):
@@ -209,7 +256,9 @@ def asymmetry(A, V, skew=None):
 
     ``skew``: the numerator when known, e.g. ``skew_norm(B, V)`` for A = B + a diagonal."""
     num = skew_norm(A, V) if skew is None else skew
-    return float(num / spla.norm(sp.diags(V) @ A))
+    A = A.tocsr()
+    A.sum_duplicates()          # canonical: the entries of diag(V) A are V_i a_ij, in A's order
+    return float(num / np.linalg.norm(np.repeat(V, np.diff(A.indptr)) * A.data))
 
 
 def solve_direct(A, f):
