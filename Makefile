@@ -41,7 +41,7 @@ lint: $(STAMP)  ## ruff, snakefmt --check and snakemake --lint
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 	$(BIN)/python workflow/scripts/lint.py
 
-benchmark: $(STAMP)  ## wall time of each chapter from scratch (results/benchmarks/wall_time.csv)
+benchmark: $(STAMP)  ## wall time of whole runs (DAG, quick; empty and warm numba cache) and chapters (results/benchmarks/wall_time.csv, ~10 min)
 	$(BIN)/python workflow/scripts/benchmark.py
 	$(BIN)/python -m nlsph.ch4.dirichlet1d.benchmark
 

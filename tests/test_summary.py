@@ -166,3 +166,23 @@ def test_inline_record_reads_a_json_beside_the_results(results):
     assert plain == "118 jobs, 632 variables"
     with pytest.raises(ValueError, match="missing.json"):
         summary.update_blocks('<!--v record("workflow/notes/missing.json") -->0<!--/v-->', results)
+
+
+def test_pipeline_wall_time_block_says_whether_each_target_is_met(tmp_path):
+    assert "make benchmark" in summary.render_block("pipeline-wall-time", tmp_path)
+    (tmp_path / "benchmarks").mkdir()
+    pd.DataFrame([
+        {"run": "all-warm", "config": "config/config.yaml", "targets": "all", "numba_cache": "warm",
+         "wall_time_s": 136.0, "job_time_s": 246.5, "job_cpu_s": 200.0, "jobs": 131, "cores": 2,
+         "target_s": 90.0, "commit": "abc1234", "dirty": False},
+        {"run": "quick-warm", "config": "config/quick.yaml", "targets": "all", "numba_cache": "warm",
+         "wall_time_s": 29.0, "job_time_s": 50.0, "job_cpu_s": 40.0, "jobs": 118, "cores": 2,
+         "target_s": 30.0, "commit": "abc1234", "dirty": True},
+        {"run": "chapter-ch2", "config": "config/config.yaml", "targets": "chapter_ch2",
+         "numba_cache": "warm", "wall_time_s": 20.0, "job_time_s": 35.0, "job_cpu_s": 30.0, "jobs": 30,
+         "cores": 2, "target_s": "", "commit": "abc1234", "dirty": False},
+    ]).to_csv(tmp_path / "benchmarks" / "wall_time.csv", index=False)
+    rows = summary.render_block("pipeline-wall-time", tmp_path).splitlines()[2:]
+    assert rows[0].startswith("| all-warm |") and "| 136.0 | 246.5 | 131 | ≤ 90 s: not met | abc1234 |" in rows[0]
+    assert "≤ 30 s: met | abc1234 (dirty) |" in rows[1]
+    assert rows[2].endswith("| 30 |  | abc1234 |")

@@ -292,8 +292,29 @@ def render_block(name: str, results) -> str:
         return _csv_block(results / "tables" / "stability.csv", ["experiment", "case", "verdict"])
     if name == "job-times":
         return _job_times_block(results)
+    if name == "pipeline-wall-time":
+        return _pipeline_wall_time_block(results)
     raise ValueError(f"unknown README block {name!r} (known: results-at-a-glance, "
-                     "series-<experiment>, wall-times, time-to-error, stability, job-times)")
+                     "series-<experiment>, wall-times, time-to-error, stability, job-times, "
+                     "pipeline-wall-time)")
+
+
+def _pipeline_wall_time_block(results: Path) -> str:
+    """Whole runs timed from the outside by ``make benchmark`` (benchmarks/wall_time.csv),
+    each against the target it has, if any."""
+    path = results / "benchmarks" / "wall_time.csv"
+    if not path.exists():
+        return "(not measured: run `make benchmark`)\n"
+    df = pd.read_csv(path, keep_default_na=False)
+    lines = ["| run | config | numba cache | wall time (s) | job time (s) | jobs | target | commit |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in df.itertuples(index=False):
+        target = "" if r.target_s == "" else (
+            f"≤ {float(r.target_s):g} s: {'met' if float(r.wall_time_s) <= float(r.target_s) else 'not met'}")
+        commit = f"{r.commit}{' (dirty)' if str(r.dirty) == 'True' else ''}"
+        lines.append(f"| {r.run} | `{r.config}` {r.targets} | {r.numba_cache} | {float(r.wall_time_s):.1f} "
+                     f"| {float(r.job_time_s):.1f} | {r.jobs} | {target} | {commit} |")
+    return "\n".join(lines) + "\n"
 
 
 def _time_to_error_block(results: Path) -> str:

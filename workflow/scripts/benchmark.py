@@ -1,12 +1,25 @@
-"""Wall time of each chapter's full-config set, run from scratch with `snakemake -j2`.
+"""Wall time of whole pipeline runs and of each chapter, each measured from the outside.
 
-Usage: .venv/bin/python workflow/scripts/benchmark.py [chapter ...]
-Writes results/benchmarks/wall_time.csv (chapter, targets, wall seconds, cores) and
-leaves the per-job `benchmark:` files and the chapter summaries (e.g. ch2.csv) in
-build/benchmark/results/benchmarks/.
+Usage: .venv/bin/python workflow/scripts/benchmark.py [run ...]
+
+Runs (all ``snakemake -j2``, in build/benchmark/, one after another):
+
+``all-cold``    config.yaml, every target, in a fresh directory: no results and an empty
+                numba cache (what a fresh clone pays once);
+``all-warm``    the same directory again with ``--forceall``: every job reruns, the
+                compiled kernels load from the cache;
+``quick-cold``, ``quick-warm``   the same for config/quick.yaml;
+``chapter-<block>``   one chapter's targets (``chapter_ch2`` ...), ``--forceall``, warm.
+
+Writes results/benchmarks/wall_time.csv: run, config, targets, numba cache, wall time,
+the sum of the jobs' own times from their stamps (start-up to output written) and CPU
+seconds, the number of jobs, the target the issue set (whole DAG <= 90 s, quick <= 30 s)
+and the commit. The README's "pipeline wall time" block is generated from it. The
+chapters' per-job ``benchmark:`` files stay in the run directories.
 """
 import csv
-import os
+import json
+import shutil
 import subprocess
 import sys
 import time
@@ -14,31 +27,71 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
-# chapter -> its aggregate rule in the Snakefile (all tables, figures and summaries)
-SETS = {ch: [f"chapter_{ch}"] for ch in ("ch2", "ch3", "ch4_1d", "ch4_2d")}
+WORK = REPO / "build" / "benchmark"
+FULL, QUICK = REPO / "config" / "config.yaml", REPO / "config" / "quick.yaml"
+TARGET_S = {"all": 90.0, "quick": 30.0}        # issue 9: whole DAG <= 90 s, quick config <= 30 s
+CHAPTERS = ("ch2", "ch3", "ch4_1d", "ch4_2d")
+# run -> (config, targets, directory, fresh directory?)
+RUNS = {"all-cold": (FULL, ["all"], "full", True), "all-warm": (FULL, ["all"], "full", False),
+        "quick-cold": (QUICK, ["all"], "quick", True), "quick-warm": (QUICK, ["all"], "quick", False),
+        **{f"chapter-{ch}": (FULL, [f"chapter_{ch}"], "full", False) for ch in CHAPTERS}}
 
 
-def main(chapters):
-    work = REPO / "build" / "benchmark"
-    rows = []
-    for ch in chapters or SETS:
-        if ch not in SETS:
-            raise SystemExit(f"unknown chapter {ch!r}; known: {sorted(SETS)}")
-        targets = SETS[ch]
-        cmd = [str(SNAKEMAKE), "-s", str(REPO / "Snakefile"), "-j2", "--forceall", "-q",
-               "--directory", str(work), *targets]
-        t0 = time.perf_counter()
-        subprocess.run(cmd, check=True, cwd=REPO)
-        wall = time.perf_counter() - t0
-        rows.append({"chapter": ch, "targets": " ".join(targets), "wall_time_s": round(wall, 2),
-                     "cores": 2, "cpu_count": os.cpu_count()})
-        print(f"{ch}: {wall:.1f} s")
+def job_times(results: Path) -> tuple[float, float, int]:
+    """Sum of the jobs' own wall times (stamp phases) and CPU seconds, and the job count."""
+    wall = cpu = 0.0
+    n = 0
+    for js in results.rglob("stamps/**/*.json"):
+        timing = json.loads(js.read_text()).get("timing") or {}
+        wall += sum(timing.get(k, 0.0) for k in ("startup_s", "inputs_s", "compute_s", "write_s"))
+        cpu += timing.get("cpu_s", 0.0)
+        n += 1
+    return wall, cpu, n
+
+
+def _git(*args) -> str:
+    return subprocess.run(["git", *args], cwd=REPO, capture_output=True, text=True).stdout.strip()
+
+
+def run(name: str) -> dict:
+    config, targets, sub, fresh = RUNS[name]
+    work = WORK / sub
+    if fresh and work.exists():
+        shutil.rmtree(work)
+    work.mkdir(parents=True, exist_ok=True)
+    stamps = work / "results" / "stamps"
+    if stamps.exists():                         # count only this run's jobs
+        shutil.rmtree(stamps)
+    cmd = [str(SNAKEMAKE), "-s", str(REPO / "Snakefile"), "-j2", "-q", "--configfile", str(config),
+           "--directory", str(work), *([] if fresh else ["--forceall"]), *targets]
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, cwd=REPO)
+    wall = time.perf_counter() - t0
+    jt, cpu, n = job_times(work / "results")
+    kind = "quick" if config == QUICK else ("all" if targets == ["all"] else "chapter")
+    row = {"run": name, "config": config.relative_to(REPO).as_posix(), "targets": " ".join(targets),
+           "numba_cache": "empty" if fresh else "warm", "wall_time_s": round(wall, 1),
+           "job_time_s": round(jt, 1), "job_cpu_s": round(cpu, 1), "jobs": n, "cores": 2,
+           "target_s": TARGET_S.get(kind, ""), "commit": _git("rev-parse", "--short", "HEAD"),
+           "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "src", "config",
+                               "Snakefile", "workflow/rules", "workflow/scripts"))}
+    print(f"{name}: {wall:.1f} s wall, {jt:.1f} s of job time ({n} jobs)")
+    return row
+
+
+def main(names):
+    names = names or list(RUNS)
+    unknown = sorted(set(names) - set(RUNS))
+    if unknown:
+        raise SystemExit(f"unknown run(s) {unknown}; known: {list(RUNS)}")
+    rows = [run(n) for n in names]
     out = REPO / "results" / "benchmarks" / "wall_time.csv"
     out.parent.mkdir(parents=True, exist_ok=True)
     with out.open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
+    print(f"wrote {out.relative_to(REPO)}")
 
 
 if __name__ == "__main__":
