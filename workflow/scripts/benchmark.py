@@ -1,6 +1,7 @@
 """Wall time of whole pipeline runs and of each chapter, each measured from the outside.
 
-Usage: .venv/bin/python workflow/scripts/benchmark.py [run ...]
+Usage: .venv/bin/python workflow/scripts/benchmark.py [run ...]   (default: every run;
+named runs replace their rows of wall_time.csv and keep the others')
 
 Runs (all ``snakemake -j2``, in build/benchmark/, one after another):
 
@@ -84,11 +85,16 @@ def main(names):
     unknown = sorted(set(names) - set(RUNS))
     if unknown:
         raise SystemExit(f"unknown run(s) {unknown}; known: {list(RUNS)}")
-    rows = [run(n) for n in names]
+    new = {n: run(n) for n in names}
     out = REPO / "results" / "benchmarks" / "wall_time.csv"
     out.parent.mkdir(parents=True, exist_ok=True)
+    old = {}
+    if out.exists():                    # rerunning some runs keeps the others' rows
+        with out.open(newline="") as fh:
+            old = {r["run"]: r for r in csv.DictReader(fh)}
+    rows = [new.get(n) or old[n] for n in RUNS if n in new or n in old]
     with out.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w = csv.DictWriter(fh, fieldnames=list(next(iter(new.values()))))
         w.writeheader()
         w.writerows(rows)
     print(f"wrote {out.relative_to(REPO)}")
