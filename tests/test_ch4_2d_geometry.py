@@ -183,3 +183,25 @@ def test_morris_truncation_at_xstar_is_bounded():
     T = np.array([morris_truncation_at_xstar(d, d / 3) for d in DELTAS])
     assert np.all(np.abs(T[:, 1][1:] / T[:, 1][:-1] - 2) < 0.25)     # the thesis' term doubles
     assert np.all(np.abs(T[:, 0][1:] / T[:, 0][:-1] - 1) < 0.05)     # the real one does not
+
+
+@pytest.mark.parametrize("delta", [0.4, 0.05])
+def test_compiled_lens_and_strip_rules_equal_the_numpy_chord_rule_bit_for_bit(delta):
+    # lens_rule / strip_rule run _chord_compiled; _chord_rule is the vectorised NumPy form
+    h = delta / 8
+    g = np.arange(-1.6, 1.6, h)
+    x = np.stack(np.meshgrid(g, g, indexing="ij"), -1).reshape(-1, 2)
+    r = np.hypot(x[:, 0], x[:, 1])
+    x, r = x[(r > 1) & (r < 1 + delta)], r[(r > 1) & (r < 1 + delta)]
+    t_star = (1.0 - delta**2 - r**2) / (2.0 * r)
+    s_max = np.sqrt(np.clip(delta**2 - t_star**2, 0.0, None))
+    circle = lambda s: np.sqrt(1.0 - s**2) - r[:, None]  # noqa: E731
+    far = lambda s: np.sqrt(delta**2 - s**2)  # noqa: E731
+    t, s, w = geo._chord_rule(s_max, lambda s: -far(s), circle)
+    z1, z2 = geo._to_grid(x, t, s)
+    for a, b in zip((z1, z2, w), geo.lens_rule(x, delta)):
+        assert np.array_equal(a, b)
+    t, s, w = geo._chord_rule(np.full(len(r), delta), circle, far)
+    z1, z2 = geo._to_grid(x, t, s)
+    for a, b in zip((z1, z2, w, t - circle(s)), geo.strip_rule(x, delta)):
+        assert np.array_equal(a, b)

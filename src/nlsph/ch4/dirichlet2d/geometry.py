@@ -74,6 +74,8 @@ def _chord_rule(s_max, t_lo, t_hi, n_theta=64, n_t=8):
     """Points (t, s) and weights of {|s|<s_max, t_lo(s)<t<t_hi(s)}, vectorized over nodes.
 
     s_max: (m,); t_lo, t_hi: callables (s) -> (m, k).  Returns t, s, wts of shape (m, k*n_t).
+    The reference form of ``_chord_compiled``, which ``lens_rule`` and ``strip_rule`` use
+    (a test checks that the two give the same bits).
     """
     th, wth = _gl(n_theta)
     th = th * (np.pi / 2)
@@ -108,17 +110,65 @@ def _rotate(t, s, n1, n2):
     return z1, z2
 
 
+LENS, STRIP = 0, 1
+
+
+@nb.njit(cache=True)
+def _chord_compiled(kind, r, delta, sin_th, cos_th, wth, xt, wt):
+    """``_chord_rule`` of the lens (kind LENS) or the strip (kind STRIP) in one compiled
+    pass, with the same operations in the same order, so the same bits: per node i and
+    angle node k, s = s_max sin(th_k), ds = s_max cos(th_k) w_k, the chord
+    [t_lo(s), t_hi(s)] and its n_t Gauss points.  Returns t, s, w and (strip) t - t0(s)."""
+    m, k, q = r.shape[0], sin_th.shape[0], xt.shape[0]
+    t = np.empty((m, k * q))
+    s_out = np.empty((m, k * q))
+    w = np.empty((m, k * q))
+    dist = np.empty((m, k * q) if kind == STRIP else (0, 0))
+    d2 = delta**2
+    for i in range(m):
+        ri = r[i]
+        if kind == LENS:
+            t_star = (1.0 - d2 - ri**2) / (2.0 * ri)
+            s_max = np.sqrt(max(d2 - t_star**2, 0.0))
+        else:
+            s_max = delta
+        for j in range(k):
+            sj = s_max * sin_th[j]
+            dsj = s_max * cos_th[j] * wth[j]
+            circ = np.sqrt(1.0 - sj**2) - ri          # t0(s): the circle
+            far = np.sqrt(d2 - sj**2)                # the far side of the ball
+            a, b = (-far, circ) if kind == LENS else (circ, far)
+            L = max(b - a, 0.0)
+            for p in range(q):
+                c = j * q + p
+                tt = a + 0.5 * L * (xt[p] + 1.0)
+                t[i, c] = tt
+                s_out[i, c] = sj
+                w[i, c] = dsj * 0.5 * L * wt[p]
+                if kind == STRIP:
+                    dist[i, c] = tt - (np.sqrt(1.0 - sj**2) - ri)
+    return t, s_out, w, dist
+
+
+def _chord_nodes(n_theta, n_t):
+    th, wth = _gl(n_theta)
+    th = th * (np.pi / 2)
+    wth = wth * (np.pi / 2)
+    xt, wt = _gl(n_t)
+    return np.sin(th), np.cos(th), wth, xt, wt
+
+
 def lens_rule(x, delta, n_theta=64, n_t=8):
     """Quadrature of the lens B_delta(x) ∩ U for nodes with 1 < |x| < 1 + delta.
 
-    Returns z1, z2, w (m, q) with z = y - x in grid axes.
+    Returns z1, z2, w (m, q) with z = y - x in grid axes.  The rule is ``_chord_rule``
+    with t_lo = -sqrt(delta^2 - s^2), t_hi = sqrt(1 - s^2) - |x|, compiled
+    (``_chord_compiled``: the same bits as the NumPy form, about 2x faster with the
+    rotation).
     """
     x = np.atleast_2d(np.asarray(x, float))
     r = np.hypot(x[:, 0], x[:, 1])
-    t_star = (1.0 - delta**2 - r**2) / (2.0 * r)
-    s_max = np.sqrt(np.clip(delta**2 - t_star**2, 0.0, None))
-    t, s, w = _chord_rule(s_max, lambda s: -np.sqrt(delta**2 - s**2),
-                          lambda s: np.sqrt(1.0 - s**2) - r[:, None], n_theta, n_t)
+    t, s, w, _ = _chord_compiled(LENS, r, float(delta), *_chord_nodes(n_theta, n_t))
     z1, z2 = _to_grid(x, t, s)
     return z1, z2, w
 
@@ -129,13 +179,11 @@ def strip_rule(x, delta, n_theta=64, n_t=8):
     I_delta(x) = {|s| < delta, t0(s) < t < sqrt(delta^2 - s^2)}, t0(s) = sqrt(1-s^2) - |x|:
     the strip of half-width delta about the line through x along n, between the
     circle and the far half of the circle ∂B_delta(x).  Also returns t - t0(s),
-    the distance |q_n(y) - y| along n to the circle.
+    the distance |q_n(y) - y| along n to the circle.  Compiled like ``lens_rule``.
     """
     x = np.atleast_2d(np.asarray(x, float))
     r = np.hypot(x[:, 0], x[:, 1])
-    t0 = lambda s: np.sqrt(1.0 - s**2) - r[:, None]  # noqa: E731
-    t, s, w = _chord_rule(np.full(len(r), delta), t0, lambda s: np.sqrt(delta**2 - s**2), n_theta, n_t)
-    dist = t - (np.sqrt(1.0 - s**2) - r[:, None])
+    t, s, w, dist = _chord_compiled(STRIP, r, float(delta), *_chord_nodes(n_theta, n_t))
     z1, z2 = _to_grid(x, t, s)
     return z1, z2, w, dist
 
@@ -190,8 +238,11 @@ def _moments(z1, z2, w, delta, degree, ea, eb):
     return out
 
 
-def region_moments(x, delta, degree):
-    """Moments of B_delta(x) ∩ Ω (ball minus lens) for nodes x (m, 2)."""
+def region_moments(x, delta, degree, lens=None):
+    """Moments of B_delta(x) ∩ Ω (ball minus lens) for nodes x (m, 2).
+
+    ``lens``: ``lens_rule(x[cut], delta)`` for the nodes with |x| < 1 + delta, if the
+    caller has it already (the Morris closures integrate over the lens as well)."""
     x = np.atleast_2d(np.asarray(x, float))
     bz1, bz2, bw = ball_rule(delta)
     mb = moments(bz1[None], bz2[None], bw[None], delta, degree)
@@ -199,7 +250,7 @@ def region_moments(x, delta, degree):
     r = np.hypot(x[:, 0], x[:, 1])
     cut = r < 1.0 + delta
     if cut.any():
-        lz1, lz2, lw = lens_rule(x[cut], delta)
+        lz1, lz2, lw = lens_rule(x[cut], delta) if lens is None else lens
         out[cut] -= moments(lz1, lz2, lw, delta, degree)
     return out
 

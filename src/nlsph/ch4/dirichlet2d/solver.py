@@ -127,19 +127,21 @@ class Discretization:
         r = self.r[near]
         I, Z = offsets(d + h, h)
         W0 = base_weights(REGION_BALL_OMEGA, x, Z, h, d, self.q)
-        M = geo.region_moments(x, d, self.degree)
+        cut = r < 1.0 + d
+        # the Morris closures integrate over the lens too: one rule for both
+        lens = geo.lens_rule(x[cut], d) if self.method.startswith("morris") else None
+        M = geo.region_moments(x, d, self.degree, lens=lens)
         W, res = fit_weights(W0, Z, M, d, self.degree)
         self.info["near_moment_residual"] = float(res.max())
         self.info["near_min_weight_ratio"] = float((W.min(axis=1) / W.max(axis=1)).min())
         W *= w
         diag = np.zeros(len(near))
         rows, cols, vals = [], [], []
-        cut = r < 1.0 + d
         if self.method == "constant":
             diag[:] = w * np.pi * d * d
         elif self.method == "morris":
             diag[:] = w * np.pi * d * d
-            lz1, lz2, lw = geo.lens_rule(x[cut], d)
+            lz1, lz2, lw = lens
             ml = geo.moments(lz1, lz2, lw, d, 1)
             n = x[cut] / r[cut, None]
             m1n = d * (ml[:, 1] * n[:, 0] + ml[:, 2] * n[:, 1])
@@ -147,7 +149,7 @@ class Discretization:
             diag[cut] += w * (-(r[cut] - 1.0) * ml[:, 0] - m1n) / (r[cut] - 1.0)
         elif self.method in ("morris_capped", "morris_radial"):
             diag[:] = w * np.pi * d * d
-            lz1, lz2, lw = geo.lens_rule(x[cut], d)
+            lz1, lz2, lw = lens
             n = x[cut] / r[cut, None]
             dfl = (r[cut] - 1.0)[:, None]
             if self.method == "morris_radial":
