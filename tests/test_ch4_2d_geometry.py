@@ -185,9 +185,26 @@ def test_morris_truncation_at_xstar_is_bounded():
     assert np.all(np.abs(T[:, 0][1:] / T[:, 0][:-1] - 1) < 0.05)     # the real one does not
 
 
+def _chord_rule_numpy(s_max, t_lo, t_hi, n_theta=64, n_t=8):
+    # the vectorised NumPy chord rule that lens_rule and strip_rule ran before they were
+    # compiled: the reference their bits must equal
+    th, wth = geo._gl(n_theta)
+    th = th * (np.pi / 2)
+    wth = wth * (np.pi / 2)
+    s = s_max[:, None] * np.sin(th)[None, :]                  # (m, k)
+    ds = s_max[:, None] * np.cos(th)[None, :] * wth[None, :]
+    a, b = t_lo(s), t_hi(s)
+    L = np.clip(b - a, 0.0, None)
+    xt, wt = geo._gl(n_t)
+    t = a[..., None] + 0.5 * L[..., None] * (xt + 1.0)        # (m, k, n_t)
+    w = (ds * 0.5 * L)[..., None] * wt
+    m = s_max.shape[0]
+    return t.reshape(m, -1), np.broadcast_to(s[..., None], t.shape).reshape(m, -1), w.reshape(m, -1)
+
+
 @pytest.mark.parametrize("delta", [0.4, 0.05])
 def test_compiled_lens_and_strip_rules_equal_the_numpy_chord_rule_bit_for_bit(delta):
-    # lens_rule / strip_rule run _chord_compiled; _chord_rule is the vectorised NumPy form
+    # lens_rule / strip_rule run _chord_compiled; _chord_rule_numpy is the vectorised NumPy form
     h = delta / 8
     g = np.arange(-1.6, 1.6, h)
     x = np.stack(np.meshgrid(g, g, indexing="ij"), -1).reshape(-1, 2)
@@ -197,11 +214,11 @@ def test_compiled_lens_and_strip_rules_equal_the_numpy_chord_rule_bit_for_bit(de
     s_max = np.sqrt(np.clip(delta**2 - t_star**2, 0.0, None))
     circle = lambda s: np.sqrt(1.0 - s**2) - r[:, None]  # noqa: E731
     far = lambda s: np.sqrt(delta**2 - s**2)  # noqa: E731
-    t, s, w = geo._chord_rule(s_max, lambda s: -far(s), circle)
+    t, s, w = _chord_rule_numpy(s_max, lambda s: -far(s), circle)
     z1, z2 = geo._to_grid(x, t, s)
     for a, b in zip((z1, z2, w), geo.lens_rule(x, delta)):
         assert np.array_equal(a, b)
-    t, s, w = geo._chord_rule(np.full(len(r), delta), circle, far)
+    t, s, w = _chord_rule_numpy(np.full(len(r), delta), circle, far)
     z1, z2 = geo._to_grid(x, t, s)
     for a, b in zip((z1, z2, w, t - circle(s)), geo.strip_rule(x, delta)):
         assert np.array_equal(a, b)

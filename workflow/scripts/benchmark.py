@@ -32,7 +32,8 @@ WORK = REPO / "build" / "benchmark"
 FULL, QUICK = REPO / "config" / "config.yaml", REPO / "config" / "quick.yaml"
 TARGET_S = {"all": 90.0, "quick": 30.0}        # issue 9: whole DAG <= 90 s, quick config <= 30 s
 CHAPTERS = ("ch2", "ch3", "ch4_1d", "ch4_2d")
-# run -> (config, targets, directory, fresh directory?)
+# run -> (config, targets, directory, fresh directory?); the numba cache column is what the
+# directory held when the run started (a "-warm" run on a new directory starts empty)
 RUNS = {"all-cold": (FULL, ["all"], "full", True), "all-warm": (FULL, ["all"], "full", False),
         "quick-cold": (QUICK, ["all"], "quick", True), "quick-warm": (QUICK, ["all"], "quick", False),
         **{f"chapter-{ch}": (FULL, [f"chapter_{ch}"], "full", False) for ch in CHAPTERS}}
@@ -60,6 +61,8 @@ def run(name: str) -> dict:
     if fresh and work.exists():
         shutil.rmtree(work)
     work.mkdir(parents=True, exist_ok=True)
+    cache = work / ".snakemake" / "numba-cache"         # NUMBA_CACHE_DIR of the jobs (common.smk)
+    warm = cache.is_dir() and any(cache.rglob("*.nbi"))
     stamps = work / "results" / "stamps"
     if stamps.exists():                         # count only this run's jobs
         shutil.rmtree(stamps)
@@ -71,7 +74,7 @@ def run(name: str) -> dict:
     jt, cpu, n = job_times(work / "results")
     kind = "quick" if config == QUICK else ("all" if targets == ["all"] else "chapter")
     row = {"run": name, "config": config.relative_to(REPO).as_posix(), "targets": " ".join(targets),
-           "numba_cache": "empty" if fresh else "warm", "wall_time_s": round(wall, 1),
+           "numba_cache": "warm" if warm else "empty", "wall_time_s": round(wall, 1),
            "job_time_s": round(jt, 1), "job_cpu_s": round(cpu, 1), "jobs": n, "cores": 2,
            "target_s": TARGET_S.get(kind, ""), "commit": _git("rev-parse", "--short", "HEAD"),
            "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "src", "config",

@@ -70,27 +70,6 @@ def _gl(n):
     return x, w
 
 
-def _chord_rule(s_max, t_lo, t_hi, n_theta=64, n_t=8):
-    """Points (t, s) and weights of {|s|<s_max, t_lo(s)<t<t_hi(s)}, vectorized over nodes.
-
-    s_max: (m,); t_lo, t_hi: callables (s) -> (m, k).  Returns t, s, wts of shape (m, k*n_t).
-    The reference form of ``_chord_compiled``, which ``lens_rule`` and ``strip_rule`` use
-    (a test checks that the two give the same bits).
-    """
-    th, wth = _gl(n_theta)
-    th = th * (np.pi / 2)
-    wth = wth * (np.pi / 2)
-    s = s_max[:, None] * np.sin(th)[None, :]                  # (m, k)
-    ds = s_max[:, None] * np.cos(th)[None, :] * wth[None, :]
-    a, b = t_lo(s), t_hi(s)
-    L = np.clip(b - a, 0.0, None)
-    xt, wt = _gl(n_t)
-    t = a[..., None] + 0.5 * L[..., None] * (xt + 1.0)        # (m, k, n_t)
-    w = (ds * 0.5 * L)[..., None] * wt
-    m = s_max.shape[0]
-    return t.reshape(m, -1), np.broadcast_to(s[..., None], t.shape).reshape(m, -1), w.reshape(m, -1)
-
-
 def _to_grid(x, t, s):
     """z = t n + s n_perp in grid axes for nodes x (m, 2)."""
     r = np.hypot(x[:, 0], x[:, 1])
@@ -115,10 +94,11 @@ LENS, STRIP = 0, 1
 
 @nb.njit(cache=True)
 def _chord_compiled(kind, r, delta, sin_th, cos_th, wth, xt, wt):
-    """``_chord_rule`` of the lens (kind LENS) or the strip (kind STRIP) in one compiled
-    pass, with the same operations in the same order, so the same bits: per node i and
-    angle node k, s = s_max sin(th_k), ds = s_max cos(th_k) w_k, the chord
-    [t_lo(s), t_hi(s)] and its n_t Gauss points.  Returns t, s, w and (strip) t - t0(s)."""
+    """Points (t, s) and weights of the lens (kind LENS) or the strip (kind STRIP)
+    {|s| < s_max, t_lo(s) < t < t_hi(s)}: per node i and angle node k, s = s_max sin(th_k),
+    ds = s_max cos(th_k) w_k, the chord [t_lo(s), t_hi(s)] and its n_t Gauss points.
+    Returns t, s, w (m, k n_t) and (strip) t - t0(s).  The operations are those of the
+    vectorised NumPy form it replaced, in the same order (the same bits: tested)."""
     m, k, q = r.shape[0], sin_th.shape[0], xt.shape[0]
     t = np.empty((m, k * q))
     s_out = np.empty((m, k * q))
@@ -146,7 +126,7 @@ def _chord_compiled(kind, r, delta, sin_th, cos_th, wth, xt, wt):
                 s_out[i, c] = sj
                 w[i, c] = dsj * 0.5 * L * wt[p]
                 if kind == STRIP:
-                    dist[i, c] = tt - (np.sqrt(1.0 - sj**2) - ri)
+                    dist[i, c] = tt - circ
     return t, s_out, w, dist
 
 
@@ -161,10 +141,9 @@ def _chord_nodes(n_theta, n_t):
 def lens_rule(x, delta, n_theta=64, n_t=8):
     """Quadrature of the lens B_delta(x) ∩ U for nodes with 1 < |x| < 1 + delta.
 
-    Returns z1, z2, w (m, q) with z = y - x in grid axes.  The rule is ``_chord_rule``
-    with t_lo = -sqrt(delta^2 - s^2), t_hi = sqrt(1 - s^2) - |x|, compiled
-    (``_chord_compiled``: the same bits as the NumPy form, about 2x faster with the
-    rotation).
+    Returns z1, z2, w (m, q) with z = y - x in grid axes: ``_chord_compiled`` with
+    t_lo = -sqrt(delta^2 - s^2), t_hi = sqrt(1 - s^2) - |x| (compiled: the same bits as
+    the NumPy form it replaced, about 2x faster with the rotation).
     """
     x = np.atleast_2d(np.asarray(x, float))
     r = np.hypot(x[:, 0], x[:, 1])

@@ -225,7 +225,7 @@ def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=Non
             ghosts = ghost_pairs(X, Y, VY, delta, kernel, c, geom)
         else:
             shared = ghosts.time
-        gi, gj, gz, wg = ghosts[:4]
+        gi, gj, gz, wg, _ = ghosts
         beta = np.ones_like(wg)
         if method != "constant":
             ta = time.perf_counter()
