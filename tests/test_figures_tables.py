@@ -499,3 +499,54 @@ def test_save_replaces_only_the_default_log_formatter_and_solves_the_layout_once
     assert isinstance(b.yaxis.get_major_formatter(), ScalarFormatter)
     assert isinstance(b.xaxis.get_major_formatter(), ScalarFormatter)
     assert len(calls) == 1                                   # the PDF reuses the PNG's layout
+
+
+def _pdf_drawing_extent(fig):
+    """The figure's tight box (inches) measured with the PDF backend's text metrics."""
+    from matplotlib.backend_bases import _get_renderer
+    from matplotlib.backends.backend_pdf import FigureCanvasPdf
+
+    canvas = FigureCanvasPdf(fig)
+    fig.dpi = 72
+    renderer = _get_renderer(fig, canvas.print_pdf)
+    with renderer._draw_disabled():
+        fig.draw(renderer)
+    return fig.get_tightbbox(renderer)
+
+
+def test_save_writes_the_png_of_a_tight_savefig_and_a_pdf_page_holding_its_drawing(tmp_path):
+    import re
+
+    from nlsph import plotting
+
+    plotting.use_style()
+
+    def make():
+        fig, (a, b) = plt.subplots(1, 2, figsize=(6, 3), layout="constrained")
+        a.loglog([1e-3, 1.0], [1e-4, 1.0], label="a long legend entry")
+        a.set(xlabel=r"$\delta$ (horizon)", ylabel="max error, a long label")
+        a.legend()
+        b.plot([0, 1], [0, 1e5])
+        b.set_title("right-hand panel with a long title")
+        return fig
+
+    ref = make()
+    plotting.tidy_log_axes(ref)
+    ref.savefig(tmp_path / "ref.png", format="png", dpi=plotting.PNG_DPI, bbox_inches="tight",
+                metadata={"Software": None})
+    plt.close(ref)
+    fig = make()
+    plotting.save(fig, tmp_path / "f.pdf", tmp_path / "f.png")
+    assert (tmp_path / "f.png").read_bytes() == (tmp_path / "ref.png").read_bytes()
+    # the page is the PNG's padded box; the PDF's own drawing lies inside it, keeping
+    # at least half the pad on every side
+    pad = plt.rcParams["savefig.pad_inches"]
+    fig.dpi = plotting.PNG_DPI
+    box = fig.get_tightbbox().padded(pad)
+    own = _pdf_drawing_extent(fig)
+    plt.close(fig)
+    media = re.search(rb"/MediaBox \[ *0 0 ([0-9.]+) ([0-9.]+) *\]", (tmp_path / "f.pdf").read_bytes())
+    assert media, "no MediaBox in the PDF"
+    assert np.allclose([float(media[1]), float(media[2])], [72 * box.width, 72 * box.height], atol=0.01)
+    margins = [own.x0 - box.x0, own.y0 - box.y0, box.x1 - own.x1, box.y1 - own.y1]
+    assert min(margins) >= pad / 2, margins

@@ -80,15 +80,25 @@ def tidy_log_axes(fig) -> None:
                 axis.set_tick_params(which="minor", labelsize=7)
 
 
+PNG_DPI = 150
+#: rcParams under which ``set_layout_engine(None)`` means no engine at all (not the style's)
+_NO_LAYOUT = {"figure.autolayout": False, "figure.constrained_layout.use": False}
+
+
 def save(fig, pdf_path, png_path=None) -> None:
     """Save a figure as PNG (if asked) and PDF, then close it.
 
-    The layout engine (constrained layout) runs once, on the first save; the second
-    save keeps those axes positions (``set_layout_engine("none")``) instead of solving
-    the layout again with the other backend's text metrics. The two layouts differed
-    by at most 1.9 pt over all figures, and the layout was a quarter of the drawing
-    time. The PDF's bounding box is still fitted to its own drawing
-    (``savefig.bbox: tight``).
+    The figure is laid out and measured once, as the PNG save would do it: a draw at
+    the PNG's resolution without rendering runs the layout engine (constrained or
+    tight layout), then the tight bounding box is taken, padded by
+    ``savefig.pad_inches``.  Both files are then written with that box and without a
+    layout engine, so each save is one draw: three draws in all, where two
+    ``bbox_inches="tight"`` saves took four draws, two tight-box passes and (for
+    the PDF) the layout solved again with the PDF's text metrics.  The PNG is
+    byte-identical to a plain ``savefig(bbox_inches="tight")``; the PDF's page is the
+    PNG's box, which differs from a box fitted to the PDF's own text metrics by at
+    most 3 pt over all figures and keeps at least half the pad around the drawing
+    (tests/test_figures_tables.py).  Without a PNG the PDF is fitted to its own drawing.
 
     No creation date or other run-dependent metadata is written, so a rerun that
     changes no number leaves the files byte-identical.  Each file is written to a
@@ -97,11 +107,24 @@ def save(fig, pdf_path, png_path=None) -> None:
     from .io import atomic_write
 
     tidy_log_axes(fig)
-    targets = [] if png_path is None else [(Path(png_path), "png", {"dpi": 150, "metadata": {"Software": None}})]
-    targets.append((Path(pdf_path), "pdf", {"metadata": {"CreationDate": None, "ModDate": None}}))
-    for k, (path, fmt, kw) in enumerate(targets):
-        if k and fig.get_layout_engine() is not None:
-            fig.set_layout_engine("none")
-        with atomic_write(path) as tmp:
-            fig.savefig(tmp, format=fmt, **kw)
+    pdf_kw = {"metadata": {"CreationDate": None, "ModDate": None}}
+    if png_path is None:
+        with atomic_write(Path(pdf_path)) as tmp:
+            fig.savefig(tmp, format="pdf", **pdf_kw)
+        plt.close(fig)
+        return
+    dpi0 = fig.dpi
+    fig.dpi = PNG_DPI
+    try:
+        fig.draw_without_rendering()                       # the layout, with the PNG's metrics
+        box = fig.get_tightbbox().padded(plt.rcParams["savefig.pad_inches"])
+    finally:
+        fig.dpi = dpi0
+    # savefig restores the engine it found on exit: under _NO_LAYOUT that stays "none at all"
+    with matplotlib.rc_context(_NO_LAYOUT):
+        fig.set_layout_engine(None)
+        with atomic_write(Path(png_path)) as tmp:
+            fig.savefig(tmp, format="png", dpi=PNG_DPI, bbox_inches=box, metadata={"Software": None})
+        with atomic_write(Path(pdf_path)) as tmp:
+            fig.savefig(tmp, format="pdf", bbox_inches=box, **pdf_kw)
     plt.close(fig)

@@ -119,7 +119,7 @@ def stress_boundary(ds):
     names = [str(m) for m in ds.method.values]
     names += [str(m) for m in (ds.method_2d.values if two_d else []) if str(m) not in names]
     style = {m: {"marker": MARK[k % len(MARK)], "color": f"C{k}"} for k, m in enumerate(names)}   # same in both rows
-    fig, axes = plt.subplots(1 + two_d, 3, figsize=(12, 3.8 * (1 + two_d)), squeeze=False)
+    fig, axes = plt.subplots(1 + two_d, 3, figsize=(12, 3.8 * (1 + two_d)), squeeze=False, layout="tight")
     d = ds.delta.values[0]
     top = axes[0]
     for m in ds.method.values:
@@ -149,7 +149,6 @@ def stress_boundary(ds):
     for ax in axes.ravel():
         ax.invert_xaxis()
         ax.legend(fontsize=6)
-    fig.tight_layout()
     return fig
 
 
