@@ -53,7 +53,7 @@ THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NU
 #: third-party modules the server imports before it forks (never nlsph's own)
 PRELOAD = ("numpy", "scipy.sparse", "scipy.sparse.linalg", "scipy.linalg", "scipy.special",
            "scipy.fft", "scipy.spatial", "scipy.integrate", "scipy.interpolate", "pandas",
-           "xarray", "netCDF4", "yaml", "numba", "matplotlib")
+           "xarray", "netCDF4", "yaml", "numba", "pyamg", "matplotlib")
 _MAX_MSG = 1 << 22
 
 
@@ -178,6 +178,9 @@ def _preload() -> None:
 
         matplotlib.use("Agg")
         import matplotlib.pyplot  # noqa: F401  (its font cache, too)
+        # the backends every figure job saves with (0.14 s a job; backend_pdf imports fontTools)
+        import matplotlib.backends.backend_agg  # noqa: F401
+        import matplotlib.backends.backend_pdf  # noqa: F401
         import xarray
 
         xarray.backends.list_engines()
