@@ -95,3 +95,23 @@ def test_2d_image_preconditioner_iterations_do_not_grow_with_the_mesh(method):
         its[delta] = D.info["iterations"]
     assert its[0.1] <= its[0.2] + 1, its
     assert its[0.1] <= 10, its
+
+
+def test_1d_benchmark_times_its_experiments_and_skips_the_block_s_others(tmp_path):
+    """``make benchmark`` runs it on the whole ch4_1d block, which also holds experiments
+    it does not time (stress tests, work-precision, particles): it must skip those."""
+    import pandas as pd
+    import yaml
+
+    from nlsph.ch4.dirichlet1d import benchmark
+    from conftest import load_config
+
+    block = load_config("quick.yaml")["ch4_1d"]
+    assert {"stress_boundary", "dirichlet_1d_truncation"} <= set(block)
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(yaml.safe_dump({"ch4_1d": {k: block[k] for k in ("stress_boundary",
+                                                                    "dirichlet_1d_truncation")}}))
+    benchmark.main(cfg, tmp_path / "b.csv")
+    df = pd.read_csv(tmp_path / "b.csv")
+    assert list(df.job) == ["dirichlet_1d_truncation", "total"]
+    assert (df.wall_s > 0).all() and (df.cpu_s > 0).all()

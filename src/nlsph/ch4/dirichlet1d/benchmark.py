@@ -1,7 +1,9 @@
 """Benchmark of the chapter-4 1D experiments: ``python -m nlsph.ch4.dirichlet1d.benchmark``.
 
-Runs each experiment of the ``ch4_1d`` config block once and writes
-``results/benchmarks/ch4_1d.csv``: wall and CPU time per job, the number of banded
+Runs each banded-solve experiment of the ``ch4_1d`` config block once (``dirichlet_1d``,
+``dirichlet_1d_hypotheses``, ``dirichlet_1d_truncation``; the block's other experiments,
+stress tests, work-precision and particle schemes, are timed by their own jobs' stamps
+and ``benchmark:`` files) and writes ``results/benchmarks/ch4_1d.csv``: wall and CPU time per job, the number of banded
 solves and of unknowns solved for, unknowns per second, and the load average at the
 start (the machine is shared, so timings are noisy).
 """
@@ -27,6 +29,8 @@ def main(config=REPO / "config" / "config.yaml", out=REPO / "results" / "benchma
     block = yaml.safe_load(Path(config).read_text())["ch4_1d"]
     rows = []
     for name, cfg in block.items():
+        if name not in EXPERIMENTS:
+            continue
         mod = importlib.import_module(EXPERIMENTS[name])
         load = os.getloadavg()[0]
         t0, c0 = time.perf_counter(), time.process_time()
