@@ -186,3 +186,30 @@ def test_results_do_not_depend_on_numba_cache_state(tmp_path):
     fresh = run()                     # empty cache: everything compiled in this process
     assert any((tmp_path / "numba").rglob("*.nbc"))
     assert run() == fresh             # everything loaded from the cache
+
+
+@pytest.mark.parametrize("scheme", [1, 2])
+@pytest.mark.parametrize("R", [0.05, 0.4, 1.5])
+def test_model2_update_reads_only_what_the_windows_reach(scheme, R):
+    # as in simulate(): the periodic copies only as far as a window can reach (+2), the
+    # rest of the extended arrays not filled (NaN here).  The rank-by-rank sums mask the
+    # lanes beyond each particle's window; no NaN may reach a result.
+    rng = np.random.default_rng(11)
+    n = 300
+    x = np.sort(rng.uniform(0, 2 * np.pi, n))
+    full = np.concatenate([x - 2 * np.pi, x, x + 2 * np.pi])
+    gl = min(n, int(np.sum(x - 2 * np.pi >= x[0] - R - 1e-12)) + 2)   # copies on the left
+    gr = min(n, int(np.sum(x + 2 * np.pi <= x[-1] + R + 1e-12)) + 2)
+    keep = np.zeros(3 * n, bool)
+    keep[n - gl:2 * n + gr] = True
+    xe = np.where(keep, full, np.nan)
+    ue = np.where(keep, np.tile(np.cos(3 * x), 3), np.nan)
+    che, she = np.where(keep, np.cos(full / 2), np.nan), np.where(keep, np.sin(full / 2), np.nan)
+    cx, f = np.cos(x), rng.standard_normal(n)
+    fields = np.array([0.0, 1.0 / 3.0, 1.0])
+    a, b = np.empty(n), np.empty(n)
+    ca = _model2_update(xe, ue, che, she, cx, R, 4 / 3, scheme, 1e-3, f, a, fields)
+    cb = _model2_update_reference(xe, ue, che, she, cx, R, 4 / 3, scheme, 1e-3, f, b, fields)
+    assert ca == cb
+    assert np.all(np.isfinite(a))
+    assert np.abs(a - b).max() <= 1e-15 * np.abs(b).max()

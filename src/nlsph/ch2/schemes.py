@@ -30,8 +30,8 @@ TWO_PI = 2.0 * math.pi
 # state of the cache a job started from; test_results_do_not_depend_on_numba_cache_state).
 # The sums are therefore added in the code's order.  Model I forms its terms in an
 # elementwise loop (which vectorises) and adds them in eight fixed lanes (``_lane_sum``):
-# 0.94 -> 1.2 ns per interaction; Model II adds in source order and does not vectorise,
-# 1.8 -> 3.6 ns (the same terms-then-lanes form measured no faster there).
+# 0.94 -> 1.2 ns per interaction.  Model II vectorises across particles instead
+# (``_model2_update``): rank by rank, each particle's sums still one term at a time.
 # "arcp" (a / R as a * (1/R) for the loop-invariant R) is kept: another 1.8x.
 FAST = {"nnan", "ninf", "nsz", "arcp", "afn"}      # a set: numba rejects a frozenset
 
@@ -406,46 +406,98 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     return count
 
 
-@numba.njit(cache=True, inline="always")
-def _model2_term(xi, Fi, Fp, ui, chi, shi, s, xj, uj, cj, sj, c0, c2, b1):
-    # terms of A, B, D, N of a neighbour at xi (not the farthest) on side s: W = s (Fi - Fp)
-    # with Fi = F(d) and Fp = F(d_prev) of the next closer neighbour (F(0) = 0).
-    # Scalars only: an inlined function taking arrays costs two atomic reference counts per use.
-    dx = xi - xj
-    Wk = s * (Fi - Fp)
-    sm = sj * chi + cj * shi          # sin of the midpoint
-    bm = b1 * sm
-    chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
-    return chm * (uj + ui) * Wk, bm * Wk, (ui - uj) / dx * Wk, dx * Wk
+M2_BLOCK = 64     # particles per block of the rank-by-rank Model II sums (_model2_update)
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1):
-    # Sums A, B, D, N over the neighbours of both sides but the farthest of each, and
-    # F(d_{K-1}) of the farthest inner neighbour of each side.  F(d) is formed once per
-    # neighbour, at Fb[k - off] for k in [m - Kl + 1, m + Kr) (F(0) = 0 at k = m); then
-    # W = s (F(d) - F(d_prev)) with d_prev the distance of the next closer one, k - s.
-    # Countable, unit stride (unsigned indices: no wrap-around test, which would turn
-    # vector loads into gathers); the sums are in source order (see FAST).
-    off = m - Kl + 1
-    for k in range(off, m + Kr):
-        Fb[np.uint64(k - off)] = antisym_cdf(abs(xe[np.uint64(k)] - xj), R)
-    Fb[m - off] = 0.0
-    A = 0.0
-    B = 0.0
-    D = 0.0
-    Nj = 0.0
-    for s in (1, -1):
-        lo, hi = (m + 1, m + Kr) if s == 1 else (off, m)
-        for k in range(lo, hi):
-            i, q, qp = np.uint64(k), np.uint64(k - off), np.uint64(k - off - s)
-            a, b, d, w = _model2_term(xe[i], Fb[q], Fb[qp], ue[i], che[i], she[i], s, xj, uj, cj, sj,
-                                      c0, c2, b1)
-            A += a
-            B += b
-            D += d
-            Nj += w
-    return A, B, D, Nj, Fb[Kl + Kr - 2], Fb[0]
+def _pair_terms(x0, x1, u0, u1, c0h, c1h, s0h, s1h, R, c0, c2, b1, PF, PD, PA, PB, PQ):
+    # the pair terms of (x0[q], x1[q]) (views: an index from 0 keeps the loads contiguous)
+    for q in range(x0.size):
+        dx = x1[q] - x0[q]
+        sm = s0h[q] * c1h[q] + c0h[q] * s1h[q]          # sin of the midpoint
+        bm = b1 * sm
+        chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
+        PF[q] = antisym_cdf(abs(dx), R)
+        PD[q] = dx
+        PA[q] = chm * (u0[q] + u1[q])
+        PB[q] = bm
+        PQ[q] = (u1[q] - u0[q]) / dx
+
+
+@numba.njit(cache=True, fastmath=FAST, error_model="numpy")
+def _model2_pairs(xe, ue, che, she, r, lo, hi, valid_lo, valid_hi, R, c0, c2, b1, PF, PD, PA, PB, PQ):
+    # What the terms of the pair (p, p + r) share between its two particles, for p in
+    # [lo, hi): d = x_{p+r} - x_p, F(|d|), c_hat_m (u_p + u_{p+r}), b_m and the divided
+    # difference (u_{p+r} - u_p)/d.  Particle p sees p + r as its right neighbour of rank
+    # r, and p + r sees p as its left one: every factor is the same number for both
+    # (a b + c d = c d + a b, -(a - b) = b - a exactly).  Entries outside
+    # [valid_lo, valid_hi - r] (an end beyond what the windows reach, which simulate()
+    # does not fill) are set to 0: only masked lanes of ``_model2_ranks`` read them, and
+    # under nnan/ninf the compiler may assume no lane holds a NaN or infinity.  (The
+    # compiled selects keep such lanes out of the sums anyway: the test that fills those
+    # entries with NaN passes without the zeros too.)
+    v0, v1 = max(lo, valid_lo), max(min(hi, valid_hi - r + 1), max(lo, valid_lo))
+    _pair_terms(xe[v0:v1], xe[v0 + r:v1 + r], ue[v0:v1], ue[v0 + r:v1 + r], che[v0:v1], che[v0 + r:v1 + r],
+                she[v0:v1], she[v0 + r:v1 + r], R, c0, c2, b1,
+                PF[v0:v1], PD[v0:v1], PA[v0:v1], PB[v0:v1], PQ[v0:v1])
+    for q in range((v0 - lo) + (hi - v1)):
+        p = lo + q if q < v0 - lo else v1 + q - (v0 - lo)
+        PF[p] = 0.0
+        PD[p] = 0.0
+        PA[p] = 0.0
+        PB[p] = 0.0
+        PQ[p] = 0.0
+
+
+@numba.njit(cache=True, fastmath=FAST, error_model="numpy")
+def _model2_ranks(r, FR, with_b, Kr, Kl, F0, Fl0,
+                  Fa, Da, Aa, Ba, Qa, Fla, Dla, Ala, Bla, Qla,
+                  Fb, Db, Ab, Bb, Qb, Flb, Dlb, Alb, Blb, Qlb, A, B, D, Nn):
+    # Add the terms of the neighbours of ranks r and r + 1, right then left for each rank,
+    # of every particle j that has them (rank <= r_j, l_j): W = s (F(d_k) - F(d_{k-1})),
+    # with F(d_k) := F(R) for the farthest (k = r_j or l_j).  A loop over the particles
+    # with unit-stride loads and selects for the masks: it vectorises, and each
+    # particle's sums are still added one term at a time in a fixed order (see FAST),
+    # just across particles at once.  All arrays are views starting at the block's first
+    # particle j: the pair terms of (j, j + k) (Fa, Da, ... for k = r; Fb, ... for r + 1)
+    # and of (j - k, j) (Fla, ...; Flb, ...), and F of the pairs of rank r - 1 (F0, Fl0).
+    # (Indices j0 + q into whole arrays kept LLVM from proving the loads contiguous: 2x
+    # slower.)  The loop is bound by its loads and stores: two ranks per pass halve the
+    # accumulators' traffic, and F(d_{k-1}) is the previous rank's pair F.
+    s = r + 1
+    for q in range(Kr.size):
+        kr = Kr[q]
+        kl = Kl[q]
+        a = A[q]
+        d = D[q]
+        e = Nn[q]
+        # rank r
+        act = r <= kr
+        W = (FR if r == kr else Fa[q]) - F0[q]
+        a += Aa[q] * W if act else 0.0
+        d += Qa[q] * W if act else 0.0
+        e += Da[q] * W if act else 0.0
+        act_l = r <= kl
+        V = -((FR if r == kl else Fla[q]) - Fl0[q])
+        a += Ala[q] * V if act_l else 0.0
+        d += Qla[q] * V if act_l else 0.0
+        e += -Dla[q] * V if act_l else 0.0               # x_{j-r} - x_j = -(x_j - x_{j-r})
+        # rank r + 1
+        act2 = s <= kr
+        W2 = (FR if s == kr else Fb[q]) - Fa[q]
+        a += Ab[q] * W2 if act2 else 0.0
+        d += Qb[q] * W2 if act2 else 0.0
+        e += Db[q] * W2 if act2 else 0.0
+        act2_l = s <= kl
+        V2 = -((FR if s == kl else Flb[q]) - Fla[q])
+        A[q] = a + (Alb[q] * V2 if act2_l else 0.0)
+        D[q] = d + (Qlb[q] * V2 if act2_l else 0.0)
+        Nn[q] = e + (-Dlb[q] * V2 if act2_l else 0.0)
+        if with_b:
+            b = B[q] + (Ba[q] * W if act else 0.0)
+            b += Bla[q] * V if act_l else 0.0
+            b += Bb[q] * W2 if act2 else 0.0
+            B[q] = b + (Blb[q] * V2 if act2_l else 0.0)
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
@@ -459,7 +511,20 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     The weights W_{j,j+sk} of ``model2_weights`` are formed where they are used, on the
     index window of ``_window``: r_j (l_j) = max(#{d_k <= R}, 1) on the right (left),
     W = s (F(d_k) - F(d_{k-1})) and s (F(R) - F(d_{K-1})) for the farthest (the same
-    operations as ``model2_weights``; only the order of the sums differs).
+    operations as ``model2_weights``).
+
+    The sums run rank by rank (``_model2_ranks``, two ranks per pass): for k = 1, 2, ...,
+    the right and then the left neighbour of rank k of every particle, in blocks of
+    M2_BLOCK particles that each go up to their own largest rank, so that the loop over
+    the particles vectorises.  Each term is computed as in the neighbour-by-neighbour
+    form, and once per pair (``_model2_pairs``: particle p's right neighbour of rank k
+    has p as its left one).  Only the order of each particle's additions differs from
+    that form (there: the inner right neighbours near to far, the inner left ones far to
+    near, then the two farthest; results moved by about 1e-13 relative, the particle
+    errors by up to 2.5e-13): at delta = 0.2, N = 1280, T = 1,
+    3.3 -> 1.9 ns per interaction per step (notes/speed.md section 9).  The entries of
+    xe, ue, che, she the windows reach are read; the others (periodic copies simulate()
+    does not fill) never enter a sum (tested with NaN there).
     """
     c0, c2, b1 = fields[0], fields[1], fields[2]
     n = un.size
@@ -494,42 +559,72 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
                 op = 2.0 * B / Nj * uj + (A - visc * D) / Nj
             un[j] = uj - dt * op + dt * f[j]
         return 2 * n
+    Kr = np.empty(n, dtype=np.int64)                # r_j, l_j
+    Kl = np.empty(n, dtype=np.int64)
     count = 0
+    kmax = 1
     lo, hi = n, n
-    Fb = np.empty(2 * n)                        # F(d) of the neighbours
+    valid_lo, valid_hi = n, 2 * n - 1              # the entries the windows reach
     for j in range(n):
         m = n + j
-        xj, uj, cj, sj = xe[m], ue[m], che[m], she[m]
-        lo, hi = _window(xe, m, n, xj, R, lo, hi)
-        Kr, Kl = max(hi - m, 1), max(m - lo, 1)    # r_j, l_j
-        A = 0.0
-        B = 0.0
-        D = 0.0
-        Nj = 0.0
-        Fr = 0.0                                # F(d_{K-1}) of each side; F(d_0) = 0
-        Fl = 0.0
-        if Kr + Kl > 2:
-            A, B, D, Nj, Fr, Fl = _model2_sides(xe, ue, che, she, Fb, m, Kl, Kr, xj, uj, cj, sj, R, c0, c2, b1)
-        reach = 0.0
-        for s in (1, -1):                       # the farthest on the right, then on the left
-            K = Kr if s == 1 else Kl
-            i = m + s * K                       # F(d_K) := F(R)
-            dx = xe[i] - xj
-            Wk = s * (FR - (Fr if s == 1 else Fl))
-            sm = sj * che[i] + cj * she[i]
-            bm = b1 * sm
-            chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
-            A += chm * (uj + ue[i]) * Wk
-            B += bm * Wk
-            D += (ue[i] - uj) / dx * Wk
-            Nj += dx * Wk                       # N_{j,delta}
-            count += K
-            reach = max(reach, s * dx)
-        visc = mu * max(R, reach)                 # mu max{delta_bar, x_j - x_{j-l}, x_{j+r} - x_j}
+        lo, hi = _window(xe, m, n, xe[m], R, lo, hi)
+        Kr[j] = max(hi - m, 1)
+        Kl[j] = max(m - lo, 1)
+        kmax = max(kmax, max(Kr[j], Kl[j]))
+        valid_lo = min(valid_lo, m - Kl[j])
+        valid_hi = max(valid_hi, m + Kr[j])
+        count += Kr[j] + Kl[j]
+    # pair terms of (p, p + k), p in [n - k, 2n), for the two ranks k = r (x0) and
+    # r + 1 (x1) of a pass, and F of the pairs of rank r - 1 (PF_, F(d_0) = 0)
+    PF0, PD0, PA0, PB0, PQ0 = np.empty(2 * n), np.empty(2 * n), np.empty(2 * n), np.empty(2 * n), np.empty(2 * n)
+    PF1, PD1, PA1, PB1, PQ1 = np.empty(2 * n), np.empty(2 * n), np.empty(2 * n), np.empty(2 * n), np.empty(2 * n)
+    PF_ = np.zeros(2 * n)
+    A = np.zeros(n)
+    B = np.zeros(n)
+    D = np.zeros(n)
+    Nn = np.zeros(n)
+    with_b = scheme == 2
+    # ranks up to the largest r_j, l_j of each block of M2_BLOCK particles: where the
+    # particles crowd (dx/dt = sin x), r_j varies from 14 to 110 at T = 1 (delta = 0.2,
+    # N = 1280); one bound for all would add 77 % masked lanes, per block it is 7 %
+    nb = (n + M2_BLOCK - 1) // M2_BLOCK
+    bk = np.zeros(nb, dtype=np.int64)
+    for j in range(n):
+        bk[j // M2_BLOCK] = max(bk[j // M2_BLOCK], max(Kr[j], Kl[j]))
+    for r in range(1, kmax + 1, 2):
+        b = 0
+        while b < nb:                               # each run of blocks that reach rank r
+            if bk[b] < r:
+                b += 1
+                continue
+            e = b
+            while e < nb and bk[e] >= r:
+                e += 1
+            j0, j1 = b * M2_BLOCK, min(n, e * M2_BLOCK)
+            lo = n + j0 - r - 1
+            _model2_pairs(xe, ue, che, she, r, lo, n + j1, valid_lo, valid_hi, R, c0, c2, b1,
+                          PF0, PD0, PA0, PB0, PQ0)
+            _model2_pairs(xe, ue, che, she, r + 1, lo, n + j1, valid_lo, valid_hi, R, c0, c2, b1,
+                          PF1, PD1, PA1, PB1, PQ1)
+            a, z = n + j0, n + j1                   # pairs (j, j + k) at a..z, (j - k, j) at a - k..z - k
+            u, w = a - r, z - r
+            _model2_ranks(r, FR, with_b, Kr[j0:j1], Kl[j0:j1], PF_[a:z], PF_[u + 1:w + 1],
+                          PF0[a:z], PD0[a:z], PA0[a:z], PB0[a:z], PQ0[a:z],
+                          PF0[u:w], PD0[u:w], PA0[u:w], PB0[u:w], PQ0[u:w],
+                          PF1[a:z], PD1[a:z], PA1[a:z], PB1[a:z], PQ1[a:z],
+                          PF1[u - 1:w - 1], PD1[u - 1:w - 1], PA1[u - 1:w - 1], PB1[u - 1:w - 1],
+                          PQ1[u - 1:w - 1], A[j0:j1], B[j0:j1], D[j0:j1], Nn[j0:j1])
+            b = e
+        PF_, PF1 = PF1, PF_                         # rank r + 1's F: the next pass's F(d_{k-1})
+    for j in range(n):
+        m = n + j
+        uj = ue[m]
+        reach = max(xe[m + Kr[j]] - xe[m], xe[m] - xe[m - Kl[j]])
+        visc = mu * max(R, max(0.0, reach))         # mu max{delta_bar, x_j - x_{j-l}, x_{j+r} - x_j}
         if scheme == 1:
-            op = b1 * cx[j] * uj + (A - visc * D) / Nj
+            op = b1 * cx[j] * uj + (A[j] - visc * D[j]) / Nn[j]
         else:
-            op = 2.0 * B / Nj * uj + (A - visc * D) / Nj
+            op = 2.0 * B[j] / Nn[j] * uj + (A[j] - visc * D[j]) / Nn[j]
         un[j] = uj - dt * op + dt * f[j]
     return count
 
