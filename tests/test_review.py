@@ -188,3 +188,25 @@ def test_nothing_compared_fails(tmp_path, capsys):
     (tmp_path / "B").mkdir()
     assert review.main([str(tmp_path / "A"), str(tmp_path / "B")]) == 1
     assert "NOTHING COMPARED" in capsys.readouterr().out
+
+
+def _runs(error, unstable):
+    """A chapter-2-like result: error and unstable_step per (case, T)."""
+    coords = {"case": ["a", "b"], "T": [1.0, 8.0]}
+    return xr.Dataset({"error": (("case", "T"), np.asarray(error, float)),
+                       "unstable_step": (("case", "T"), np.asarray(unstable))}, coords=coords)
+
+
+def test_runs_that_blew_up_are_compared_by_their_blow_up_step():
+    base = _runs([[1e-3, 2e-3], [1e-3, 17.3]], [[-1, -1], [-1, 463]])
+    # the last iterate of the run that blew up (case b, T = 8) amplifies rounding: not compared
+    rows = review.compare_errors("x", base, _runs([[1e-3, 2e-3], [1e-3, 19.9]], [[-1, -1], [-1, 463]]))
+    assert {r.quantity: r.verdict for r in rows} == {"unstable_step": "ok", "error": "ok"}
+    # ... but the step at which it blew up must agree, and so must every run that did not
+    rows = review.compare_errors("x", base, _runs([[1e-3, 2e-3], [1e-3, 17.3]], [[-1, -1], [-1, 470]]))
+    assert [r.verdict for r in rows if r.quantity == "unstable_step"] == ["DIFFERS"]
+    rows = review.compare_errors("x", base, _runs([[1e-3, 2.1e-3], [1e-3, 17.3]], [[-1, -1], [-1, 463]]))
+    assert [r.verdict for r in rows if r.quantity == "error"] == ["DIFFERS"]
+    # a run that blew up in one result only is a difference of the step
+    rows = review.compare_errors("x", base, _runs([[1e-3, 2e-3], [1e-3, 17.3]], [[-1, 40], [-1, 463]]))
+    assert [r.verdict for r in rows if r.quantity == "unstable_step"] == ["DIFFERS"]

@@ -48,6 +48,17 @@ rounding), and a relative error change of rtol moves a least-squares order over 
 factor 8 in x by about rtol / log(8); 1e-4 sits above both and far below any
 meaningful change (the pass windows are 0.3-0.6 wide).
 
+Runs that blew up
+-----------------
+Where a result records ``unstable_step`` (chapter-2 runs stop at the first step whose
+iterate leaves the blow-up bound), an error series is compared only on the runs that
+did not blow up in either result (``unstable_step == -1``); there ``unstable_step``
+itself must agree exactly (one row, quantity ``unstable_step``).  The error of the
+last iterate of a run that blew up is rounding amplified by the instability: a change
+of summation order alone (Model II's sums, 0324dc8) moved it by 19 % at t = 8.4 in
+``stress_long_time`` while the blow-up step, the stop time and every measure stayed
+the same, so the step is what two runs of that case can agree on.
+
 A review that compared nothing (no common error series, no fit on equal levels)
 fails too. Verdicts: ``ok``; ``DIFFERS`` (outside the tolerance, a NaN on one side
 only, or an error variable present in one file only) -- these set the exit code; ``not
@@ -208,6 +219,15 @@ def compare_errors(experiment: str, ds_a, ds_b, *, rtol: float = RTOL_ERROR,
                     if is_error_name(str(v))})
     tol = f"rtol {rtol:g}"
     rows = []
+    stable = None                      # runs that blew up in neither result (module docstring)
+    if "unstable_step" in ds_a.data_vars and "unstable_step" in ds_b.data_vars:
+        sa, sb = xr.align(ds_a.unstable_step, ds_b.unstable_step, join="inner")
+        if sa.size and set(sa.dims) == set(sb.dims):
+            sb = sb.transpose(*sa.dims)
+            steps = float(np.abs(sa.values - sb.values).max())
+            rows.append(Row(experiment, "unstable_step", "unstable_step", steps, "exact",
+                            "ok" if steps == 0 else "DIFFERS"))
+            stable = (sa == -1) & (sb == -1)
     for name in names:
         if name not in ds_a.data_vars or name not in ds_b.data_vars:
             side = "A" if name in ds_a.data_vars else "B"
@@ -222,6 +242,13 @@ def compare_errors(experiment: str, ds_a, ds_b, *, rtol: float = RTOL_ERROR,
                             "DIFFERS (dimensions differ)"))
             continue
         va, vb = xr.align(va, vb.transpose(*va.dims), join="inner")
+        if stable is not None and set(stable.dims) <= set(va.dims):
+            keep = stable
+            for d in stable.dims:
+                if d in va.coords:
+                    keep = keep.reindex({d: va[d].values}, fill_value=False)
+            keep = xr.broadcast(keep, va)[0]
+            va, vb = va.where(keep), vb.where(keep)
         if va.size == 0:
             rows.append(Row(experiment, name, "error", float("nan"), tol, "not compared"))
             continue
