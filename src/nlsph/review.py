@@ -243,11 +243,7 @@ def compare_errors(experiment: str, ds_a, ds_b, *, rtol: float = RTOL_ERROR,
             continue
         va, vb = xr.align(va, vb.transpose(*va.dims), join="inner")
         if stable is not None and set(stable.dims) <= set(va.dims):
-            keep = stable
-            for d in stable.dims:
-                if d in va.coords:
-                    keep = keep.reindex({d: va[d].values}, fill_value=False)
-            keep = xr.broadcast(keep, va)[0]
+            keep = xr.broadcast(xr.align(stable, va, join="right", fill_value=False)[0], va)[0]
             va, vb = va.where(keep), vb.where(keep)
         if va.size == 0:
             rows.append(Row(experiment, name, "error", float("nan"), tol, "not compared"))

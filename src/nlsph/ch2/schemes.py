@@ -440,13 +440,16 @@ def _model2_pairs(xe, ue, che, she, r, lo, hi, valid_lo, valid_hi, R, c0, c2, b1
     _pair_terms(xe[v0:v1], xe[v0 + r:v1 + r], ue[v0:v1], ue[v0 + r:v1 + r], che[v0:v1], che[v0 + r:v1 + r],
                 she[v0:v1], she[v0 + r:v1 + r], R, c0, c2, b1,
                 PF[v0:v1], PD[v0:v1], PA[v0:v1], PB[v0:v1], PQ[v0:v1])
-    for q in range((v0 - lo) + (hi - v1)):
-        p = lo + q if q < v0 - lo else v1 + q - (v0 - lo)
-        PF[p] = 0.0
-        PD[p] = 0.0
-        PA[p] = 0.0
-        PB[p] = 0.0
-        PQ[p] = 0.0
+    for P in (PF, PD, PA, PB, PQ):
+        P[lo:v0] = 0.0
+        P[v1:hi] = 0.0
+
+
+@numba.njit(cache=True, inline="always")
+def _add_terms(act, W, ta, tq, td, a, d, e):
+    # the sums A, D, N plus one neighbour's terms with weight W, if it counts (act)
+    return (a + (ta * W if act else 0.0), d + (tq * W if act else 0.0),
+            e + (td * W if act else 0.0))
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
@@ -468,36 +471,20 @@ def _model2_ranks(r, FR, with_b, Kr, Kl, F0, Fl0,
     for q in range(Kr.size):
         kr = Kr[q]
         kl = Kl[q]
-        a = A[q]
-        d = D[q]
-        e = Nn[q]
-        # rank r
-        act = r <= kr
-        W = (FR if r == kr else Fa[q]) - F0[q]
-        a += Aa[q] * W if act else 0.0
-        d += Qa[q] * W if act else 0.0
-        e += Da[q] * W if act else 0.0
-        act_l = r <= kl
-        V = -((FR if r == kl else Fla[q]) - Fl0[q])
-        a += Ala[q] * V if act_l else 0.0
-        d += Qla[q] * V if act_l else 0.0
-        e += -Dla[q] * V if act_l else 0.0               # x_{j-r} - x_j = -(x_j - x_{j-r})
-        # rank r + 1
-        act2 = s <= kr
-        W2 = (FR if s == kr else Fb[q]) - Fa[q]
-        a += Ab[q] * W2 if act2 else 0.0
-        d += Qb[q] * W2 if act2 else 0.0
-        e += Db[q] * W2 if act2 else 0.0
-        act2_l = s <= kl
+        W = (FR if r == kr else Fa[q]) - F0[q]              # rank r, right
+        V = -((FR if r == kl else Fla[q]) - Fl0[q])         # rank r, left
+        W2 = (FR if s == kr else Fb[q]) - Fa[q]             # rank r + 1
         V2 = -((FR if s == kl else Flb[q]) - Fla[q])
-        A[q] = a + (Alb[q] * V2 if act2_l else 0.0)
-        D[q] = d + (Qlb[q] * V2 if act2_l else 0.0)
-        Nn[q] = e + (-Dlb[q] * V2 if act2_l else 0.0)
+        a, d, e = _add_terms(r <= kr, W, Aa[q], Qa[q], Da[q], A[q], D[q], Nn[q])
+        # x_{j-k} - x_j = -(x_j - x_{j-k})
+        a, d, e = _add_terms(r <= kl, V, Ala[q], Qla[q], -Dla[q], a, d, e)
+        a, d, e = _add_terms(s <= kr, W2, Ab[q], Qb[q], Db[q], a, d, e)
+        A[q], D[q], Nn[q] = _add_terms(s <= kl, V2, Alb[q], Qlb[q], -Dlb[q], a, d, e)
         if with_b:
-            b = B[q] + (Ba[q] * W if act else 0.0)
-            b += Bla[q] * V if act_l else 0.0
-            b += Bb[q] * W2 if act2 else 0.0
-            B[q] = b + (Blb[q] * V2 if act2_l else 0.0)
+            b = B[q] + (Ba[q] * W if r <= kr else 0.0)
+            b += Bla[q] * V if r <= kl else 0.0
+            b += Bb[q] * W2 if s <= kr else 0.0
+            B[q] = b + (Blb[q] * V2 if s <= kl else 0.0)
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
@@ -561,8 +548,12 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
         return 2 * n
     Kr = np.empty(n, dtype=np.int64)                # r_j, l_j
     Kl = np.empty(n, dtype=np.int64)
+    # ranks up to the largest r_j, l_j of each block of M2_BLOCK particles (bk): where the
+    # particles crowd (dx/dt = sin x), r_j varies from 14 to 110 at T = 1 (delta = 0.2,
+    # N = 1280); one bound for all would add 77 % masked lanes, per block it is 7 %
+    nb = (n + M2_BLOCK - 1) // M2_BLOCK
+    bk = np.zeros(nb, dtype=np.int64)
     count = 0
-    kmax = 1
     lo, hi = n, n
     valid_lo, valid_hi = n, 2 * n - 1              # the entries the windows reach
     for j in range(n):
@@ -570,7 +561,7 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
         lo, hi = _window(xe, m, n, xe[m], R, lo, hi)
         Kr[j] = max(hi - m, 1)
         Kl[j] = max(m - lo, 1)
-        kmax = max(kmax, max(Kr[j], Kl[j]))
+        bk[j // M2_BLOCK] = max(bk[j // M2_BLOCK], max(Kr[j], Kl[j]))
         valid_lo = min(valid_lo, m - Kl[j])
         valid_hi = max(valid_hi, m + Kr[j])
         count += Kr[j] + Kl[j]
@@ -584,14 +575,7 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     D = np.zeros(n)
     Nn = np.zeros(n)
     with_b = scheme == 2
-    # ranks up to the largest r_j, l_j of each block of M2_BLOCK particles: where the
-    # particles crowd (dx/dt = sin x), r_j varies from 14 to 110 at T = 1 (delta = 0.2,
-    # N = 1280); one bound for all would add 77 % masked lanes, per block it is 7 %
-    nb = (n + M2_BLOCK - 1) // M2_BLOCK
-    bk = np.zeros(nb, dtype=np.int64)
-    for j in range(n):
-        bk[j // M2_BLOCK] = max(bk[j // M2_BLOCK], max(Kr[j], Kl[j]))
-    for r in range(1, kmax + 1, 2):
+    for r in range(1, bk.max() + 1, 2):
         b = 0
         while b < nb:                               # each run of blocks that reach rank r
             if bk[b] < r:
