@@ -10,6 +10,7 @@ from nlsph.freshness import reconcile
 from nlsph.io import remove_stale_tmp
 from nlsph.registry import assign_stamps, chapters, plan
 from nlsph.reporting import rst_text, table_summary
+from nlsph.scheduling import limit_reevaluation_timers
 
 SCHEMAS = REPO / "workflow" / "schemas"
 CHAPTERS = chapters()
@@ -28,6 +29,8 @@ JOBS = plan(config)
 assign_stamps(JOBS)
 check_resources(JOBS, LIMITS)
 if workflow.is_main_process:
+    # at most one pending scheduler re-evaluation (Snakemake 9.27.1; nlsph.scheduling)
+    limit_reevaluation_timers()
     for _root in ("results", "figures"):
         remove_stale_tmp(_root)
     FRESHNESS = reconcile(JOBS)

@@ -1,0 +1,50 @@
+"""A workaround for Snakemake's scheduler re-evaluating itself ever more often during a run.
+
+Snakemake 9.27.1's job scheduler ends every pass of its loop, when a job rate limiter
+is set (always: ``--max-jobs-per-timespan`` defaults to 100/1s), by starting a timer
+that wakes the loop again after the limiter's timespan (``_schedule_reevalutation``).
+A pass woken by that timer starts the next timer, and so does every pass woken by a
+job that finished. So each finished job leaves one more timer chain behind, and by the
+end of a run of ~130 jobs the loop runs ~100 times a second, each time ranking the
+ready jobs and stat-ing their inputs (upstream: snakemake/snakemake pull request 3744,
+open). On the whole DAG that cost the Snakemake process 15 s of CPU with the greedy
+scheduler, taken from the jobs on 2 cores (workflow/notes/speed.md, section 10).
+
+:func:`limit_reevaluation_timers` keeps at most one such timer pending. The limiter's
+own logic is untouched: a pass that wants a re-evaluation while one is pending gets it
+from the pending timer, which fires within the same timespan and re-checks the window.
+The timer is a daemon thread, so that Snakemake's exit does not wait for it.
+"""
+
+from __future__ import annotations
+
+import threading
+
+
+def limit_reevaluation_timers(scheduler_cls=None) -> bool:
+    """Replace ``scheduler_cls._schedule_reevalutation`` by one that keeps at most one
+    timer pending per scheduler; False (nothing changed) where the class has no such
+    method, as a Snakemake other than the pinned one may not."""
+    if scheduler_cls is None:
+        from snakemake.scheduling.job_scheduler import JobScheduler as scheduler_cls
+    if not hasattr(scheduler_cls, "_schedule_reevalutation"):
+        return False
+    if getattr(scheduler_cls._schedule_reevalutation, "_nlsph_single_timer", False):
+        return True
+
+    def _schedule_reevalutation(self, delay) -> None:
+        lock = self.__dict__.setdefault("_nlsph_reevaluation_pending", threading.Lock())
+        if not lock.acquire(blocking=False):
+            return                      # a re-evaluation is already due within the timespan
+
+        def fire():
+            lock.release()
+            self._open_jobs.release()
+
+        timer = threading.Timer(delay, fire)
+        timer.daemon = True
+        timer.start()
+
+    _schedule_reevalutation._nlsph_single_timer = True
+    scheduler_cls._schedule_reevalutation = _schedule_reevalutation
+    return True
