@@ -54,9 +54,10 @@ def test_patched_timers_do_not_hold_up_exit():
     cls = _scheduler_class()
     limit_reevaluation_timers(cls)
     s = cls()
+    before = set(threading.enumerate())
     s._schedule_reevalutation(60)
-    pending = [t for t in threading.enumerate() if isinstance(t, threading.Timer) and t.is_alive()]
-    assert pending and all(t.daemon for t in pending)
+    pending = [t for t in set(threading.enumerate()) - before if isinstance(t, threading.Timer)]
+    assert len(pending) == 1 and pending[0].daemon
     for t in pending:
         t.cancel()
 
