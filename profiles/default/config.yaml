@@ -1,11 +1,10 @@
 # Loaded automatically by Snakemake (profiles/default: a top-level Snakefile looks there): this machine has 2 cores.
 cores: 2
-# Snakemake's default ILP scheduler runs the CBC solver at each scheduling round, and
-# every job that finishes leaves one more 1-s re-evaluation timer running (its
-# max-jobs-per-timespan limiter), so rounds multiply through a run: with it the
-# whole DAG's Snakemake process used 29 s of CPU and its CBC children 26 s, taken from
-# the jobs on these 2 cores. The greedy scheduler picks the same kind of jobs for a
-# DAG this size at a fraction of the cost (workflow/notes/speed.md, section 10).
+# Snakemake's default ILP scheduler runs the CBC solver as a child process at each
+# scheduling round: on the whole DAG that was 26 s of CPU taken from the jobs on these
+# 2 cores. The greedy scheduler respects the same dependencies and resources at a
+# fraction of the cost. (The rounds themselves are kept from multiplying by
+# nlsph.scheduling; workflow/notes/speed.md, section 10.)
 scheduler: greedy
 rerun-incomplete: true
 # Freshness is decided from content (nlsph.freshness.reconcile dates every output newer
