@@ -139,3 +139,29 @@ def test_shared_pieces_give_the_same_matrices_and_count_in_the_boundary_time():
         assert shared.time_boundary >= piece > 0, m
         if m.startswith("proposed"):
             assert shared.time_distances == prop.time
+
+
+@pytest.mark.parametrize(("N", "coarse"), [(120, 500), (30, None)])
+def test_v_cycle_is_pyamg_preconditioner_bit_for_bit(N, coarse):
+    # the preconditioner skips only the residual norms pyamg's solve computes around the
+    # cycle: its output is the same array of doubles, on a multilevel and a one-level hierarchy
+    import pyamg
+
+    delta = 8.0 / N                 # delta/h = 2: N = 120 gives three levels with max_coarse=500
+    X, V = lo.particles_2d(N, 0.3, np.random.default_rng(2))
+    Y, VY = lo.ghosts_2d(N, delta)
+    k = lo.get_kernel(2, "linear")
+    c = lo.lattice_normalization(k, delta, lo.L_BOX / N)
+    A = sc.assemble("morris", X, V, Y, VY, delta, k, c, sc.Hole2D()).A
+    np.random.seed(0)                # pyamg's spectral-radius estimate draws from it
+    ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=coarse or A.shape[0])
+    assert len(ml.levels) >= 3 if coarse else len(ml.levels) == 1
+    b = np.random.default_rng(3).standard_normal(A.shape[0])
+    ref = ml.aspreconditioner(cycle="V").matvec(b)
+    assert np.array_equal(sc.v_cycle(ml, b), ref)
+    if coarse:                       # amg_preconditioner builds the same hierarchy
+        np.random.seed(0)
+        M = sc.amg_preconditioner(A)
+        assert np.array_equal(M.matvec(b), ref)
+        u, it = sc.solve_gmres(A, np.ones(A.shape[0]), M, rtol=1e-8)
+        assert np.linalg.norm(A @ u - 1.0) <= 1e-8 * np.sqrt(A.shape[0]) and it > 0

@@ -275,11 +275,46 @@ def solve_direct(A, f):
 
 
 def amg_preconditioner(A_sym):
-    """Smoothed-aggregation V-cycle of a symmetric positive definite matrix (pyamg)."""
+    """Smoothed-aggregation V-cycle of a symmetric positive definite matrix (pyamg).
+
+    The same hierarchy and the same cycle as ``ml.aspreconditioner(cycle="V")``, applied
+    by :func:`v_cycle`, which gives bit-identical results without the two residual
+    norms pyamg's ``solve`` computes around each cycle (two fine-level products that
+    change nothing, about a quarter of a preconditioned GMRES iteration here).
+    """
     import pyamg
 
     ml = pyamg.smoothed_aggregation_solver(A_sym.tocsr(), symmetry="symmetric", max_coarse=500)
-    return ml.aspreconditioner(cycle="V")
+    n = ml.levels[0].A.shape[0]
+    return spla.LinearOperator((n, n), matvec=lambda b: v_cycle(ml, b), dtype=ml.levels[0].A.dtype)
+
+
+def v_cycle(ml, b):
+    """One V-cycle of the pyamg hierarchy ``ml`` from a zero initial guess.
+
+    What ``ml.solve(b, maxiter=1, cycle="V")`` returns (pyamg 5.4, ``MultilevelSolver``:
+    pre-smoothing, residual, restriction, the coarser levels, prolongation, post-smoothing;
+    the coarsest level solved directly), without its initial and final residual norms.
+    """
+    b = np.ravel(b)
+    if len(ml.levels) == 1:
+        return ml.coarse_solver(ml.levels[0].A, b)
+    x = np.zeros_like(b)
+    _v_cycle(ml, 0, x, b)
+    return x
+
+
+def _v_cycle(ml, lvl, x, b):
+    level = ml.levels[lvl]
+    level.presmoother(level.A, x, b)
+    coarse_b = level.R @ (b - level.A @ x)
+    coarse_x = np.zeros_like(coarse_b)
+    if lvl == len(ml.levels) - 2:
+        coarse_x[:] = ml.coarse_solver(ml.levels[-1].A, coarse_b)
+    else:
+        _v_cycle(ml, lvl + 1, coarse_x, coarse_b)
+    x += level.P @ coarse_x
+    level.postsmoother(level.A, x, b)
 
 
 def solve_gmres(A, f, M, rtol=1e-10, restart=60, maxiter=600):
