@@ -15,6 +15,20 @@ REPO = Path(workflow.basedir)
 sys.path.insert(0, str(REPO / "src"))
 
 
+# The job server (below) imports its libraries while the workflow is parsed; it is put
+# to work only if the run turns out to be local (onstart), and exits otherwise.
+if (
+    workflow.is_main_process
+    and os.environ.get("NLSPH_JOBSERVER") != "0"
+    and not {"-n", "--dry-run", "--dryrun", "--lint", "--report"} & set(sys.argv)
+):
+    from nlsph import jobserver
+
+    jobserver.spawn(
+        os.getcwd(), str(REPO / "src"), ".snakemake/log/nlsph-jobserver.log"
+    )
+
+
 report: "workflow/report/workflow.rst"
 
 
@@ -51,6 +65,8 @@ onstart:
         )
         if _sock:
             os.environ[jobserver.ENV] = _sock
+    else:
+        jobserver.discard()
 
 
 onsuccess:

@@ -136,3 +136,46 @@ def test_global_generators_are_seeded_per_job(server):
     assert fresh.wait(60) == 0
     values = {(tmp_path / f"d{i}.txt").read_text() for i in (1, 2, 3)}
     assert len(values) == 1, values
+
+
+def _gone(proc, timeout=30.0) -> bool:
+    try:
+        proc.wait(timeout)
+        return True
+    except subprocess.TimeoutExpired:
+        return False
+
+
+def test_a_spawned_server_imports_but_serves_only_when_started(tmp_path):
+    # spawn() (during the parse) starts the imports; the socket appears only with start(),
+    # and the job runs in the process spawn() made
+    (tmp_path / "helper_mod.py").write_text(HELPER)
+    pythonpath = f"{REPO / 'src'}{os.pathsep}{tmp_path}"
+    jobserver.spawn(str(tmp_path), pythonpath, str(tmp_path / "server.log"), idle=60)
+    proc = jobserver._SPAWNED["proc"]
+    path = jobserver.socket_path(str(tmp_path), pythonpath)
+    time.sleep(2.0)                                     # imports done, waiting for the word
+    assert proc.poll() is None and not os.path.exists(path) and not os.path.exists(f"{path}.pid")
+    try:
+        assert jobserver.start(str(tmp_path), pythonpath, str(tmp_path / "server.log"), idle=60) == path
+        assert int(Path(f"{path}.pid").read_text()) == proc.pid and not jobserver._SPAWNED
+        job = run_job(tmp_path, path, pythonpath, "ok", "a.txt")
+        assert job.wait(30) == 0 and (tmp_path / "a.txt").read_text().startswith("m1")
+    finally:
+        jobserver.stop(path)
+    assert _gone(proc) and not os.path.exists(path)
+
+
+def test_a_spawned_server_that_is_discarded_leaves_a_running_one_alone(server):
+    # a dry run or a cluster run next to a running pipeline: its spawned server exits
+    # when discarded, and the pipeline's server keeps its socket, pid file and jobs
+    tmp_path, path, pythonpath = server
+    pid = Path(f"{path}.pid").read_text()
+    jobserver.spawn(str(tmp_path), pythonpath, str(tmp_path / "other.log"), idle=60)
+    spawned = jobserver._SPAWNED["proc"]
+    time.sleep(1.0)
+    jobserver.discard()
+    assert _gone(spawned) and not jobserver._SPAWNED
+    assert os.path.exists(path) and Path(f"{path}.pid").read_text() == pid
+    job = run_job(tmp_path, path, pythonpath, "ok", "b.txt")
+    assert job.wait(30) == 0

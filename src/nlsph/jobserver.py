@@ -4,8 +4,9 @@ Every pipeline job is ``python -m nlsph.jobs '<spec>'``.  Started fresh, each pa
 about 0.6–1.0 s of CPU before its first line of work: the interpreter, NumPy, SciPy,
 pandas, xarray, netCDF4, numba, matplotlib.  With ~140 jobs that is most of the quick
 configuration's time.  In a local run (``snakemake -j2``) the Snakefile starts this
-server once (``onstart``); it imports those *third-party* libraries and waits on a
-Unix socket.  ``python -m nlsph.jobs`` then only connects, hands over its command
+server once: it begins importing those *third-party* libraries while Snakemake parses
+the workflow (:func:`spawn`), and once ``onstart`` knows the run is local it waits on a
+Unix socket (:func:`start`).  ``python -m nlsph.jobs`` then only connects, hands over its command
 line, environment, working directory and its stdout/stderr file descriptors, and
 waits; the server forks a child that runs the job exactly as the fresh process would
 (same ``nlsph.jobs.execute``, output written through the same stderr, exit status
@@ -188,11 +189,20 @@ def _preload() -> None:
         pass
 
 
-def serve(path: str, parent: int, idle: float = 600.0) -> None:
-    """Accept jobs on ``path`` until ``parent`` exits or nothing happened for ``idle`` s."""
+def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> None:
+    """Accept jobs on ``path`` until ``parent`` exits or nothing happened for ``idle`` s.
+
+    ``wait``: after the imports, read one line from stdin and serve only if it is
+    ``serve`` (:func:`spawn`); at end of file (the parent closed the pipe or exited)
+    return without touching ``path``.
+    """
     for v in THREAD_VARS:
         os.environ[v] = "1"
     _preload()
+    if wait and sys.stdin.readline().strip() != "serve":
+        return
+    with open(f"{path}.pid", "w") as fh:
+        fh.write(str(os.getpid()))
     if os.path.exists(path):
         os.unlink(path)
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
@@ -266,18 +276,62 @@ def _alive(pid: int) -> bool:
         return True
 
 
-def start(cwd: str, pythonpath: str, log: str, idle: float = 600.0) -> str | None:
-    """Start a server for jobs run in ``cwd`` with ``pythonpath`` (from the Snakefile);
-    its socket path, or None if it did not come up within 30 s (jobs then start fresh)."""
+#: the server :func:`spawn` started during the parse, until :func:`start` or :func:`discard`
+_SPAWNED: dict = {}
+
+
+def _launch(cwd: str, pythonpath: str, log: str, idle: float, wait: bool):
     import subprocess
 
     path = socket_path(cwd, pythonpath)
     env = dict(os.environ, PYTHONPATH=pythonpath, **{v: "1" for v in THREAD_VARS})
-    os.makedirs(os.path.dirname(log) or ".", exist_ok=True)
-    with open(log, "ab") as fh:
-        subprocess.Popen([sys.executable, "-m", "nlsph.jobserver", path, str(os.getpid()), str(idle)],
-                         cwd=cwd, env=env, stdin=subprocess.DEVNULL, stdout=fh, stderr=fh,
-                         start_new_session=True)
+    os.makedirs(os.path.dirname(os.path.join(cwd, log)) or ".", exist_ok=True)
+    with open(os.path.join(cwd, log), "ab") as fh:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "nlsph.jobserver", path, str(os.getpid()), str(idle)] + (["--wait"] if wait else []),
+            cwd=cwd, env=env, stdin=subprocess.PIPE if wait else subprocess.DEVNULL, stdout=fh, stderr=fh,
+            start_new_session=True)
+    return path, proc
+
+
+def spawn(cwd: str, pythonpath: str, log: str, idle: float = 600.0) -> None:
+    """Start a server's imports now (while Snakemake parses), to be put to work by
+    :func:`start` once the run is known to be local.  Until then it only imports: it
+    neither binds the socket nor writes its pid file, so a dry run next to a running
+    pipeline never reaches that pipeline's server.  It exits when its stdin closes
+    (:func:`discard`, or this process' exit)."""
+    discard()
+    path, proc = _launch(cwd, pythonpath, log, idle, wait=True)
+    _SPAWNED.update(proc=proc, path=path)
+
+
+def discard() -> None:
+    """Let a server from :func:`spawn` that was not put to work exit."""
+    proc = _SPAWNED.pop("proc", None)
+    _SPAWNED.clear()
+    if proc is not None and proc.stdin is not None:
+        try:
+            proc.stdin.close()
+        except OSError:
+            pass
+
+
+def start(cwd: str, pythonpath: str, log: str, idle: float = 600.0) -> str | None:
+    """Start a server for jobs run in ``cwd`` with ``pythonpath`` (from the Snakefile);
+    its socket path, or None if it did not come up within 30 s (jobs then start fresh).
+
+    A server from :func:`spawn` for the same socket is put to work instead of a new one.
+    """
+    path = socket_path(cwd, pythonpath)
+    proc = _SPAWNED.pop("proc", None) if _SPAWNED.get("path") == path else None
+    discard()
+    try:
+        if proc is None or proc.poll() is not None:
+            raise OSError("no spawned server")
+        proc.stdin.write(b"serve\n")
+        proc.stdin.flush()
+    except OSError:
+        path, proc = _launch(cwd, pythonpath, log, idle, wait=False)
     t0 = time.monotonic()
     while time.monotonic() - t0 < 30:
         if os.path.exists(path):
@@ -301,13 +355,14 @@ def main(argv=None) -> None:
     argv = sys.argv[1:] if argv is None else argv
     path, parent = argv[0], int(argv[1])
     idle = float(argv[2]) if len(argv) > 2 else 600.0
-    with open(f"{path}.pid", "w") as fh:
-        fh.write(str(os.getpid()))
     try:
-        serve(path, parent, idle)
+        serve(path, parent, idle, wait="--wait" in argv[3:])
     finally:
         try:
-            os.unlink(f"{path}.pid")
+            with open(f"{path}.pid") as fh:
+                mine = fh.read().strip() == str(os.getpid())
+            if mine:
+                os.unlink(f"{path}.pid")
         except OSError:
             pass
 
