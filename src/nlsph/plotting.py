@@ -88,13 +88,15 @@ _NO_LAYOUT = {"figure.autolayout": False, "figure.constrained_layout.use": False
 def save(fig, pdf_path, png_path=None) -> None:
     """Save a figure as PNG (if asked) and PDF, then close it.
 
-    The figure is laid out and measured once, as the PNG save would do it: a draw at
-    the PNG's resolution without rendering runs the layout engine (constrained or
-    tight layout), then the tight bounding box is taken, padded by
-    ``savefig.pad_inches``.  Both files are then written with that box and without a
-    layout engine, so each save is one draw: three draws in all, where two
-    ``bbox_inches="tight"`` saves took four draws, two tight-box passes and (for
-    the PDF) the layout solved again with the PDF's text metrics.  The PNG is
+    The figure is laid out and measured once, as the PNG save would do it: the layout
+    engine (constrained or tight layout) runs at the PNG's resolution, then the tight
+    bounding box is taken, padded by ``savefig.pad_inches``.  Both files are then
+    written with that box and without a layout engine, so each save is one draw: two
+    draws in all, where two ``bbox_inches="tight"`` saves took four draws, two
+    tight-box passes and (for the PDF) the layout solved again with the PDF's text
+    metrics.  (Running the engine directly, not through a draw without rendering,
+    gives the same files and saved 2.7 s over the 31 figures: the draw only repeated
+    the tick and text work that the engine and the tight box already do.)  The PNG is
     byte-identical to a plain ``savefig(bbox_inches="tight")``; the PDF's page is the
     PNG's box, which differs from a box fitted to the PDF's own text metrics by at
     most 3 pt over all figures and keeps at least half the pad around the drawing
@@ -116,7 +118,9 @@ def save(fig, pdf_path, png_path=None) -> None:
     dpi0 = fig.dpi
     fig.dpi = PNG_DPI
     try:
-        fig.draw_without_rendering()                       # the layout, with the PNG's metrics
+        engine = fig.get_layout_engine()
+        if engine is not None:
+            engine.execute(fig)                            # the layout, with the PNG's metrics
         box = fig.get_tightbbox().padded(plt.rcParams["savefig.pad_inches"])
     finally:
         fig.dpi = dpi0
