@@ -165,3 +165,41 @@ def test_v_cycle_is_pyamg_preconditioner_bit_for_bit(N, coarse):
         assert np.array_equal(M.matvec(b), ref)
         u, it = sc.solve_gmres(A, np.ones(A.shape[0]), M, rtol=1e-8)
         assert np.linalg.norm(A @ u - 1.0) <= 1e-8 * np.sqrt(A.shape[0]) and it > 0
+
+
+def test_dense_levels_use_jacobi_and_agree_with_the_amg_route(monkeypatch):
+    # at delta/h = 8 (about 200 neighbours per row) the level is preconditioned by diagonal
+    # scaling, not AMG; its errors are those of the AMG-preconditioned solve of the same
+    # systems at a tighter tolerance (what the level computed before the switch)
+    from nlsph.ch4.dirichlet2d import manufactured as mf
+
+    cfg = {"kernel": "linear", "methods": ["proposed", "constant", "morris"], "layouts": ["perturbed_0.3"],
+           "seeds": [0], "fixed": [{"ratio": 8, "deltas": [0.5]}]}
+    p2.check("dirichlet_particles_2d", cfg)
+    lv = list(p2.levels(cfg).values())[0]
+    X, V = lo.particles_2d(lv["N"], 0.3, np.random.default_rng(0))
+    Y, VY = lo.ghosts_2d(lv["N"], 0.5)
+    k = lo.get_kernel(2, "linear")
+    c = lo.lattice_normalization(k, 0.5, lo.L_BOX / lv["N"])
+    f, u_ex = mf.source(X[:, 0], X[:, 1]), mf.exact(X[:, 0], X[:, 1])
+    mats = {m: sc.assemble(m, X, V, Y, VY, 0.5, k, c, sc.Hole2D()).A for m in cfg["methods"]}
+    M = sc.amg_preconditioner(mats["constant"])
+    ref = {m: np.abs(sc.solve_gmres(A, f, M, rtol=1e-12)[0] - u_ex).max() for m, A in mats.items()}
+    used = []
+    monkeypatch.setattr(sc, "amg_preconditioner", lambda A: used.append("amg"))
+    jac = sc.jacobi_preconditioner
+    monkeypatch.setattr(sc, "jacobi_preconditioner", lambda A: used.append("jacobi") or jac(A))
+    ds = p2.run_level(lv)
+    assert used == ["jacobi"] * 3
+    for m in cfg["methods"]:
+        sel = {"method": m, "layout": "perturbed_0.3"}
+        assert float(ds.error.sel(sel)) == pytest.approx(ref[m], rel=1e-6), m
+        assert float(ds.iterations.sel(sel)) > 20, m     # diagonal scaling, not a V-cycle
+
+
+def test_jacobi_threshold_keeps_amg_below_ratio_8(monkeypatch):
+    cfg = {"kernel": "linear", "methods": ["constant"], "layouts": ["uniform"], "seeds": [0],
+           "fixed": [{"ratio": 4, "deltas": [0.5]}]}
+    monkeypatch.setattr(sc, "jacobi_preconditioner", lambda A: pytest.fail("Jacobi below delta/h = 8"))
+    ds = p2.run_level(list(p2.levels(cfg).values())[0])
+    assert np.isfinite(float(ds.error.squeeze()))

@@ -82,8 +82,9 @@ VARS = {
 VARS_1D = {"discretization_error": ("max_i |u_i - u_delta(x_i)| against the continuum nonlocal solution "
                                     "(max over seeds)", "1"),
            "discretization_share": ("discretization_error / error", "1")}
-VARS_2D = {"iterations": ("GMRES iterations of the solve (AMG V-cycle of the constant-extension "
-                          "matrix as preconditioner), max over seeds", "1")}
+VARS_2D = {"iterations": ("GMRES iterations of the solve, max over seeds; preconditioner: an AMG V-cycle "
+                          "of the constant-extension matrix (proposed*) or of the method's own matrix, "
+                          "Jacobi where delta/h >= 8 (schemes.JACOBI_MIN_RATIO)", "1")}
 
 
 COORDS = {"method": ("boundary closure (schemes.METHODS_1D / METHODS_2D)", "1"),
@@ -126,7 +127,8 @@ def _one_set(dim, cfg, d, N, layout, seed, methods, kernel, problem, continuum):
     layer = geom.layer(X, d)
     out = {}
     M0 = None
-    if dim == 2:
+    jacobi = dim == 2 and d / h >= sc.JACOBI_MIN_RATIO - 1e-9
+    if dim == 2 and not jacobi:
         # the proposed matrices are nonsymmetric: precondition them with the constant extension
         M0 = sc.amg_preconditioner(sc.assemble("constant", X, V, Y, VY, d, kernel, c, geom, bulk, ghosts).A)
     for m in methods:
@@ -136,7 +138,10 @@ def _one_set(dim, cfg, d, N, layout, seed, methods, kernel, problem, continuum):
         if dim == 1:
             u, inv, cond = sc.solve_direct(op.A, f)
         else:
-            M = M0 if m.startswith("proposed") or m == "constant" else sc.amg_preconditioner(op.A)
+            if jacobi:
+                M = sc.jacobi_preconditioner(op.A)
+            else:
+                M = M0 if m.startswith("proposed") or m == "constant" else sc.amg_preconditioner(op.A)
             u, it = sc.solve_gmres(op.A, f, M, rtol=cfg.get("rtol", 1e-8))
             w1, _ = sc.solve_gmres(op.A, np.ones_like(f), M, rtol=1e-3)
             inv = float(np.abs(w1).max())

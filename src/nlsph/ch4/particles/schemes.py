@@ -274,6 +274,21 @@ def solve_direct(A, f):
     return u, inv_norm, float(abs(A).sum(axis=0).max()) * inv_norm
 
 
+#: delta/h from which the 2D particle systems are preconditioned by Jacobi instead of AMG:
+#: with about pi (delta/h)^2 = 200 neighbours per row the matrix is so strongly
+#: diagonally dominant that diagonal scaling needs 30-120 GMRES iterations, which cost
+#: less than the smoothed-aggregation set-up and V-cycles on these dense rows
+#: (r8-0.32: 8.4 s against 10.6 s); at delta/h = 4 Jacobi needs 8 times the time of AMG.
+JACOBI_MIN_RATIO = 8.0
+
+
+def jacobi_preconditioner(A):
+    """Diagonal scaling v -> v / diag(A) as a LinearOperator."""
+    dinv = 1.0 / A.diagonal()
+    n = A.shape[0]
+    return spla.LinearOperator((n, n), matvec=lambda v: dinv * np.ravel(v), dtype=dinv.dtype)
+
+
 def amg_preconditioner(A_sym):
     """Smoothed-aggregation V-cycle of a symmetric positive definite matrix (pyamg).
 
