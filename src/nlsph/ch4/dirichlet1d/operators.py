@@ -224,30 +224,43 @@ def quadrature_band(N: int, m: int, kappa: np.ndarray, delta: float) -> np.ndarr
         Q[i, m + o] is the weight of u_{i+o}; exact when u is quadratic on the ball.
     """
     P = kappa.shape[1]
-    h = 1.0 / N
+    c = (1.0 / N) / delta**3                                         # h/delta^3
     JL, JR, J0 = _cell_moments(m, P)
     Sm, Sp, B1, B2 = _special_moments(m, P)
-    i = np.arange(N + 1)[:, None]
-    k = np.arange(-m, m)[None, :]
-    valid = ((i + k) >= 0) & ((i + k + 1) <= N)                     # (N+1, 2m)
-    mom = np.zeros((N + 1, 2 * m + 1, P))
-    regular = (k[0] != -1) & (k[0] != 0)
-    kr = k[0][regular]
-    vr = valid[:, regular][..., None]
-    mom[:, kr + m, :] += vr * JL[regular]                           # left node of cell: offset k
-    mom[:, kr + 1 + m, :] += vr * JR[regular]                       # right node: offset k + 1
-    mom[1:N, m - 1, :] += Sm
-    mom[1:N, m + 1, :] += Sp
-    mom[0, m + 1, :] += B1
-    mom[0, m + 2, :] += B2
-    mom[N, m - 1, :] += -B1                                          # mirror t -> -t
-    mom[N, m - 2, :] += -B2
-    gam = np.einsum("iop,ip->io", mom, kappa)                        # weights of g_{i+o}, units h^2/delta^3
-    IK = np.einsum("ik,kp,ip->i", valid.astype(float), J0, kappa)    # int K, units h/delta^3
+    k = np.arange(-m, m)
+    regular = ((k != -1) & (k != 0))[:, None]                        # cells k = -1, 0: special lines
+    # A row whose ball lies in [0, 1] (m <= i <= N - m) has the same moments W[o] of g_{i+o} as
+    # every other: left node of cell o, right node of cell o - 1, and the lines through g_{i-+1}.
+    # Contracting over p first gives the band in N x (2m+1) work and memory.
+    W = np.zeros((2 * m + 1, P))
+    W[:-1] += regular * JL
+    W[1:] += regular * JR
+    W[m - 1] += Sm
+    W[m + 1] += Sp
+    gam = kappa @ W.T                                                # weights of g_{i+o}, units h^2/delta^3
+    IK = kappa @ J0.sum(0)                                           # int K, units h/delta^3
+    # the (at most 2m) rows whose ball leaves [0, 1]: drop the cells outside, end-node lines
+    rows = np.arange(N + 1)
+    e = rows[(rows < m) | (rows > N - m)]
+    valid = ((e[:, None] + k) >= 0) & ((e[:, None] + k + 1) <= N)   # (len(e), 2m)
+    ke = kappa[e]
+    ge = np.zeros((e.size, 2 * m + 1))
+    ge[:, :-1] += (valid & regular.T) * (ke @ JL.T)
+    ge[:, 1:] += (valid & regular.T) * (ke @ JR.T)
+    inner = (e >= 1) & (e <= N - 1)
+    ge[inner, m - 1] += ke[inner] @ Sm
+    ge[inner, m + 1] += ke[inner] @ Sp
+    gam[e] = ge
+    IK[e] = (valid * (ke @ J0.T)).sum(1)
+    gam[0, m + 1] += kappa[0] @ B1
+    gam[0, m + 2] += kappa[0] @ B2
+    gam[N, m - 1] -= kappa[N] @ B1                                   # mirror t -> -t
+    gam[N, m - 2] -= kappa[N] @ B2
     off = np.arange(-m, m + 1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        Q = np.where(off != 0, gam / off, 0.0) * (h / delta**3)     # g_j = (u_j - u_i)/((j - i) h)
-    Q[:, m] = IK * (h / delta**3) - Q.sum(1)
+    scale = np.zeros(2 * m + 1)
+    scale[off != 0] = c / off[off != 0]                              # g_j = (u_j - u_i)/((j - i) h)
+    Q = np.multiply(gam, scale, out=gam)
+    Q[:, m] = IK * c - Q.sum(1)
     return Q
 
 
