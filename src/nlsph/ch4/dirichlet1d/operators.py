@@ -278,12 +278,15 @@ def solve_band(B: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     """Direct banded LU solve of M u = rhs, M given by its row band (scipy.linalg.solve_banded)."""
     n, w = B.shape
     m = (w - 1) // 2
-    ab = np.zeros((w, n))
-    i = np.arange(n)
-    for o in range(-m, m + 1):
-        j = i + o
-        ok = (j >= 0) & (j < n)
-        ab[m - o, j[ok]] = B[i[ok], m + o]                          # ab[u + i - j, j] = M[i, j]
+    # ab[u + i - j, j] = M[i, j], i.e. ab[r, j] = B[j + r - m, 2m - r]: with m zero rows above and
+    # below B that is Bp[j + r, 2m - r], a strided view of Bp (strides w - 1 and w elements) instead
+    # of a loop over the 2m+1 offsets; the zero rows fill the unused corners of ab and the
+    # entries of B outside M are never read
+    Bp = np.zeros((n + 2 * m, w))
+    Bp[m:m + n] = B
+    s = Bp.itemsize
+    ab = np.lib.stride_tricks.as_strided(Bp.ravel()[2 * m:], shape=(w, n), strides=((w - 1) * s, w * s),
+                                         writeable=False)
     return sla.solve_banded((m, m), ab, rhs, check_finite=False)
 
 
