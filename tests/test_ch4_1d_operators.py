@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import scipy.linalg as sla
 from scipy.integrate import quad
 
 from nlsph.ch4.dirichlet1d import operators as op
@@ -135,3 +136,85 @@ def test_bad_delta(delta, msg):
 def test_grid_must_resolve_delta(delta, m, msg):
     with pytest.raises(ValueError, match=msg):
         op.grid_size(delta, m)
+
+
+def _quadrature_band_reference(N, m, kappa, delta):
+    """The band built moment by moment, (N+1, 2m+1, P), then contracted (the construction before
+    quadrature_band contracted over p first); also the same sum over the absolute values of its
+    terms, the scale of the rounding error of each weight."""
+    P = kappa.shape[1]
+    JL, JR, J0 = op._cell_moments(m, P)
+    Sm, Sp, B1, B2 = op._special_moments(m, P)
+    mom = np.zeros((N + 1, 2 * m + 1, P))
+    valid = np.zeros((N + 1, 2 * m))
+    for i in range(N + 1):
+        for c, k in enumerate(range(-m, m)):
+            if 0 <= i + k and i + k + 1 <= N:
+                valid[i, c] = 1.0
+                if k not in (-1, 0):
+                    mom[i, m + k] += JL[c]
+                    mom[i, m + k + 1] += JR[c]
+        if 0 < i < N:
+            mom[i, m - 1] += Sm
+            mom[i, m + 1] += Sp
+    mom[0, m + 1] += B1
+    mom[0, m + 2] += B2
+    mom[N, m - 1] -= B1
+    mom[N, m - 2] -= B2
+    off = np.arange(-m, m + 1)
+    c = np.where(off != 0, 1.0 / np.where(off != 0, off, 1), 0.0) / N / delta**3
+    out = []
+    for f, sign in ((lambda a: a, -1.0), (np.abs, 1.0)):
+        Q = np.einsum("iop,ip->io", f(mom), f(kappa)) * f(c)
+        IK = np.einsum("ik,kp,ip->i", valid, f(J0), f(kappa)) / N / delta**3
+        Q[:, m] = IK + sign * Q.sum(1)
+        out.append(Q)
+    return out
+
+
+@pytest.mark.parametrize("m, N, P", [(2, 5, 1), (2, 13, 3), (3, 7, 2), (3, 20, 4), (4, 6, 2), (4, 9, 1),
+                                     (4, 40, 2), (7, 30, 3), (8, 160, 2)])
+def test_quadrature_band_against_the_moment_by_moment_construction(m, N, P):
+    """Each weight to 1e-13 of the sum of the magnitudes of its terms (they cancel in some weights)."""
+    rng = np.random.default_rng(100 * m + N + P)
+    kappa = rng.standard_normal((N + 1, P)) * rng.uniform(0.1, 10.0, P)
+    Q = op.quadrature_band(N, m, kappa, m / N)
+    ref, scale = _quadrature_band_reference(N, m, kappa, m / N)
+    assert Q.shape == (N + 1, 2 * m + 1)
+    assert (np.abs(Q - ref) <= 1e-13 * scale).all()
+    assert (Q[ref == 0] == 0).all()
+
+
+@pytest.mark.parametrize("name", KERNEL_NAMES)
+@pytest.mark.parametrize("method", ["proposed", "morris_capped"])
+def test_quadrature_band_of_the_methods_against_the_moment_by_moment_construction(name, method):
+    delta, m = 0.05, 8
+    N = op.grid_size(delta, m)
+    _, kappa = op.method_coefficients(method, np.linspace(0, 1, N + 1), delta, KERNELS[name])
+    ref, scale = _quadrature_band_reference(N, m, kappa, delta)
+    assert (np.abs(op.quadrature_band(N, m, kappa, delta) - ref) <= 1e-13 * scale).all()
+
+
+@pytest.mark.parametrize("m, n", [(1, 2), (1, 9), (2, 3), (3, 40), (8, 17), (8, 200)])
+def test_solve_band_against_a_dense_solve(m, n):
+    """Random diagonally dominant band; entries of B outside the matrix (NaN here) are never read."""
+    rng = np.random.default_rng(10 * m + n)
+    B = rng.standard_normal((n, 2 * m + 1))
+    B[:, m] = np.abs(B).sum(1) + 1.0
+    j = np.arange(n)[:, None] + np.arange(-m, m + 1)
+    B[(j < 0) | (j >= n)] = np.nan
+    M = op.band_to_sparse(B).toarray()
+    assert np.isfinite(M).all()
+    for rhs in (rng.standard_normal(n), rng.standard_normal((n, 3))):
+        u = op.solve_band(B, rhs)
+        assert u.shape == rhs.shape
+        assert np.allclose(u, sla.solve(M, rhs), rtol=0, atol=1e-13 * np.abs(u).max())
+
+
+@pytest.mark.parametrize("method", op.METHODS)
+def test_solve_band_of_the_methods_against_a_dense_solve(method):
+    x, B = op.assemble(method, KERNELS["linear"], 0.1, 8)
+    f = np.sin(3 * x)
+    u = op.solve_band(B, f)
+    ud = sla.solve(op.band_to_sparse(B).toarray(), f)
+    assert np.allclose(u, ud, rtol=0, atol=1e-11 * np.abs(ud).max())
