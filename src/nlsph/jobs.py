@@ -22,13 +22,13 @@ overhead is measured (README, job times).
 from __future__ import annotations
 
 import importlib
-import json
-import logging
 import sys
 import time
 
-from .freshness import write_stamp
-from .jobserver import _process_age
+from .jobclient import delegate, process_age
+
+# json, logging and nlsph.freshness are imported where they are used: a served job's
+# process runs only main() up to the hand-over (nlsph.jobclient), and only that counts
 
 # What each role imports besides the job's own module (by name, so that the code hash
 # of a job covers exactly these: nlsph.registry adds them to every job of the role).
@@ -43,7 +43,7 @@ class _Clock:
 
     def __init__(self, startup_offset: float = 0.0):
         self.t = time.perf_counter()
-        self.phases = {"startup_s": startup_offset + _process_age()}
+        self.phases = {"startup_s": startup_offset + process_age()}
 
     def resources(self) -> dict:
         """CPU seconds and peak resident memory of this process (the job's own)."""
@@ -88,6 +88,10 @@ def resolve(function: str):
 def execute(spec: dict, startup_offset: float = 0.0) -> None:
     """Run one job described by ``spec`` (see the module docstring); ``startup_offset``
     is start-up time spent before this process existed (a job server's client)."""
+    import logging
+
+    from .freshness import write_stamp
+
     clock = _Clock(startup_offset)
     _seed_global_rngs()
     role, outs = spec["role"], spec["outputs"]
@@ -159,11 +163,12 @@ def main(argv=None, startup_offset: float = 0.0) -> None:
     (:mod:`nlsph.jobserver`, same result, no start-up cost), else in this process."""
     if argv is None:
         argv = sys.argv[1:]
-        from . import jobserver
-
-        code = jobserver.delegate(sys.argv)
+        code = delegate(sys.argv)
         if code is not None:
             sys.exit(code)
+    import json
+    import logging
+
     logging.basicConfig(level=logging.INFO, stream=sys.stderr,
                         format="%(asctime)s %(levelname)s %(message)s")
     execute(json.loads(argv[0]), startup_offset=startup_offset)

@@ -38,7 +38,6 @@ Disable with ``NLSPH_JOBSERVER=0`` (environment) for a run.
 from __future__ import annotations
 
 import hashlib
-import json
 import os
 import select
 import signal
@@ -48,9 +47,8 @@ import sys
 import time
 import traceback
 
-#: the environment variable naming the socket for the jobs (set by the Snakefile)
-ENV = "NLSPH_JOBSERVER"
-THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")
+from .jobclient import ENV, THREAD_VARS, decode_request, delegate, process_age, servable  # noqa: F401
+
 #: third-party modules the server imports before it forks (never nlsph's own)
 PRELOAD = ("numpy", "scipy.sparse", "scipy.sparse.linalg", "scipy.linalg", "scipy.special",
            "scipy.fft", "scipy.spatial", "scipy.integrate", "scipy.interpolate", "pandas",
@@ -72,54 +70,15 @@ def socket_path(cwd: str | None = None, pythonpath: str | None = None) -> str:
 
 
 # ----------------------------------------------------------------------------- client
-def _process_age() -> float:
-    """Seconds since this process started (Linux ``/proc``; 0 where unavailable)."""
-    try:
-        with open("/proc/self/stat") as fh:
-            start_ticks = float(fh.read().rpartition(")")[2].split()[19])
-        with open("/proc/uptime") as fh:
-            return max(0.0, float(fh.read().split()[0]) - start_ticks / os.sysconf("SC_CLK_TCK"))
-    except (OSError, ValueError, IndexError):
-        return 0.0
-
-
-def servable() -> bool:
-    """Whether this process' job may be handed to the server (one thread, enabled)."""
-    path = os.environ.get(ENV, "")
-    if path in ("", "0"):
-        return False
-    return all(os.environ.get(v, "1") == "1" for v in THREAD_VARS)
-
-
-def delegate(argv: list[str]) -> int | None:
-    """Run the job ``argv`` in the server; its exit status, or None if not served."""
-    path = os.environ.get(ENV, "")
-    if not servable() or not os.path.exists(path):
-        return None
-    msg = json.dumps({"argv": argv, "env": dict(os.environ), "cwd": os.getcwd(),
-                      "client_age_s": _process_age()}).encode()
-    try:
-        sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-        sock.connect(path)
-        sys.stdout.flush()
-        sys.stderr.flush()
-        socket.send_fds(sock, [struct.pack("!I", len(msg)) + msg], [1, 2])
-    except OSError:
-        return None                      # no server (any more): run the job here
-    with sock:
-        data = b""
-        while len(data) < 4:
-            chunk = sock.recv(4 - len(data))
-            if not chunk:                # the server went away mid-job
-                print("nlsph.jobserver: the job server closed the connection", file=sys.stderr)
-                return 1
-            data += chunk
-    return struct.unpack("!i", data)[0]
+# The client (delegate, servable, the request format) is nlsph.jobclient: a job's process
+# imports only that module before it is served.
 
 
 # ----------------------------------------------------------------------------- server
 def _recv(conn) -> tuple[dict, list[int]]:
     head, fds, _flags, _addr = socket.recv_fds(conn, 4 + _MAX_MSG, 2)
+    if len(head) < 4:
+        raise OSError("short request")
     n = struct.unpack("!I", head[:4])[0]
     body = head[4:]
     while len(body) < n:
@@ -127,7 +86,7 @@ def _recv(conn) -> tuple[dict, list[int]]:
         if not chunk:
             raise OSError("short request")
         body += chunk
-    return json.loads(body), list(fds)
+    return decode_request(body), list(fds)
 
 
 def _child(req: dict, fds: list[int], closing) -> None:
