@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import signal
+import struct
 import subprocess
 import sys
 import time
@@ -179,3 +180,16 @@ def test_a_spawned_server_that_is_discarded_leaves_a_running_one_alone(server):
     assert os.path.exists(path) and Path(f"{path}.pid").read_text() == pid
     job = run_job(tmp_path, path, pythonpath, "ok", "b.txt")
     assert job.wait(30) == 0
+
+
+def test_request_round_trip():
+    # the client's message (nlsph.jobclient) carries argv, environment and cwd unchanged,
+    # including '=' in values, empty fields and non-ASCII text
+    from nlsph import jobclient
+
+    argv = ["/x/nlsph/jobs.py", json.dumps({"a": "b=c", "é": [1, 2]}), ""]
+    env = {"PATH": "/bin:/usr/bin", "EQ": "a=b=c", "EMPTY": "", "UNI": "δ→h²"}
+    msg = jobclient.encode_request(argv, env, "/tmp/dir with space", 0.125)
+    assert struct.unpack("!I", msg[:4])[0] == len(msg) - 4
+    req = jobclient.decode_request(msg[4:])
+    assert req == {"argv": argv, "env": env, "cwd": "/tmp/dir with space", "client_age_s": 0.125}
