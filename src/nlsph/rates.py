@@ -9,9 +9,12 @@ against a stated window.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def observed_orders(x, err) -> np.ndarray:

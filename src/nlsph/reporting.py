@@ -10,12 +10,18 @@ from __future__ import annotations
 
 import html
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:                    # imported where used: the Snakefile imports this module
+    import pandas as pd
+
 
 def series_summary(df: pd.DataFrame) -> str:
     """One sentence: expected order(s), observed least-squares orders, verdicts."""
+    import pandas as pd
+
     if df is None or df.empty or "lsq_order" not in df:
         if df is not None and "pass" in df:
             ok = df["pass"].astype(str).str.lower().isin(["true", "pass"])
@@ -35,6 +41,8 @@ def series_summary(df: pd.DataFrame) -> str:
 
 def table_summary(csv_path) -> str:
     """``series_summary`` of a table file, or '' when it does not exist (yet)."""
+    import pandas as pd
+
     try:
         return series_summary(pd.read_csv(csv_path))
     except (OSError, ValueError, KeyError, TypeError):

@@ -10,11 +10,13 @@ the experiments); :func:`table` and :func:`stability` turn results into rows
 
 from __future__ import annotations
 
-import numpy as np
-import pandas as pd
-import xarray as xr
+from typing import TYPE_CHECKING
 
-from .health import check_finite
+import numpy as np
+
+if TYPE_CHECKING:                    # imported where used: the parse imports this module (experiments)
+    import pandas as pd
+    import xarray as xr
 
 # NaN / inf that mean something: padding after a run stopped, "no blow-up up to r_max" (inf)
 PLACEHOLDERS = ("max_norm", "ratio_blowup", "dt_over_critical", "measure")   # measure: inf = no blow-up
@@ -49,6 +51,8 @@ def case_variables(cases: list[dict]) -> dict:
 
 def with_cases(ds: xr.Dataset, cases: list[dict]) -> xr.Dataset:
     """``ds`` with the case variables and a coordinate ``case`` (the case labels)."""
+    from .health import check_finite
+
     out = ds.assign(case_variables(cases))
     out = out.assign_coords(case=("case", np.array([c["case"] for c in cases]).astype(str)))
     for name in out.coords:
@@ -62,6 +66,8 @@ def with_cases(ds: xr.Dataset, cases: list[dict]) -> xr.Dataset:
 
 def table(ds: xr.Dataset) -> pd.DataFrame:
     """Rows (experiment, case, parameter, value, verdict, measure, measure_name) of one stress result."""
+    import pandas as pd
+
     name = ds.attrs.get("experiment", ds.attrs.get("stress_experiment", ""))
     df = pd.DataFrame({"experiment": name, "case": ds.case.values.astype(str),
                        "parameter": ds.case_parameter.values.astype(str),
@@ -72,4 +78,6 @@ def table(ds: xr.Dataset) -> pd.DataFrame:
 
 def stability(*datasets: xr.Dataset) -> pd.DataFrame:
     """All stress verdicts in one table (``results/tables/stability.csv``)."""
+    import pandas as pd
+
     return pd.concat([table(ds) for ds in datasets], ignore_index=True)

@@ -19,9 +19,13 @@ callers warm up first).  This module turns those Datasets into the tables
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
-import xarray as xr
+
+if TYPE_CHECKING:                    # imported where used: the parse imports this module (experiments)
+    import pandas as pd
+    import xarray as xr
 
 TARGETS = (1e-2, 1e-3, 1e-4)
 VARIABLES = {
@@ -37,6 +41,8 @@ VARIABLES = {
 
 def dataset(rows: list[dict], size_name: str, family: str, baseline: str, repeats: int) -> xr.Dataset:
     """Dataset (method, level) from one row per (method, level) with the keys of VARIABLES."""
+    import xarray as xr
+
     methods = list(dict.fromkeys(r["method"] for r in rows))
     n_level = max(sum(r["method"] == m for r in rows) for m in methods)
     out = {k: np.full((len(methods), n_level), np.nan) for k in VARIABLES}
@@ -74,6 +80,8 @@ def time_to_error(error, time, target: float) -> tuple[float, str]:
 
 def work_precision_table(*datasets) -> pd.DataFrame:
     """One row per (experiment, method, level): error, time, spread, baseline and ratio."""
+    import pandas as pd
+
     rows = []
     for ds in datasets:
         exp = ds.attrs.get("experiment", "")
@@ -97,6 +105,8 @@ def work_precision_table(*datasets) -> pd.DataFrame:
 def time_to_error_table(*datasets, targets=TARGETS) -> pd.DataFrame:
     """For each (experiment, method) and target error: the time to reach it, and which method
     of the same family is cheapest at that target."""
+    import pandas as pd
+
     rows = []
     for ds in datasets:
         for i, m in enumerate(ds.method.values):
