@@ -17,15 +17,19 @@ import logging
 import math
 import time
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from ..io import open_result
 from . import sources
 from .kernels import get_kernel
 from .labels import EQUATIONS, PATHS
-from .schemes import simulate
+
+# The parse imports this module for check() and estimate(): the compiled schemes (numba)
+# and xarray are imported by the functions that run them.
+if TYPE_CHECKING:
+    import xarray as xr
 
 LOG = logging.getLogger(__name__)
 MODEL_KERNELS = {"I": ("singular", "bspline_onesided"), "II": ("bspline",)}
@@ -108,6 +112,8 @@ def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_
     A run whose iterate leaves [-BLOWUP, BLOWUP] (or turns non-finite) stops there:
     ``unstable_step`` is that step (-1 when the run reached T) and ``error`` is the
     finite error of the last kept iterate, against the exact solution at its time."""
+    from .schemes import simulate
+
     kernel = get_kernel(kernel_name)
     coef = source_coefficients(model, kernel_name, scheme, float(R), local)
     h = 2.0 * math.pi / N
@@ -125,6 +131,8 @@ def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_
 
 
 def _warmup():
+    from .schemes import simulate
+
     # compile (or load from cache) before timing
     for model, code in ((1, 0), (2, 2)):
         simulate(np.linspace(0, 6, 8), np.zeros(8), 1, 0.01, model, 1, 0.5, code, 1.0,
@@ -132,6 +140,8 @@ def _warmup():
 
 
 def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:
+    import xarray as xr
+
     Ns = np.asarray(cfg["N"], int)
     schemes = np.asarray(cfg["schemes"], int)
     T, c_dt = cfg.get("T", 1.0), cfg["c_dt"]
@@ -184,6 +194,8 @@ def run(cfg: dict, inputs=()) -> xr.Dataset:
     Returns a Dataset with ``error(scheme, N)`` (fixed horizon) or
     ``error(path, scheme, N)`` (AC paths), and for the comparison run
     ``error(model, path, scheme, N)``, with h, delta, dt and run times."""
+    import xarray as xr
+
     _warmup()
     ds = _model_dataset(cfg, cfg["model"], cfg["kernel"])
     eqs = [EQUATIONS[(cfg["model"], int(s))] for s in cfg["schemes"]]

@@ -20,7 +20,9 @@ from . import sources
 from .kernels import get_kernel
 from .labels import PATHS
 from .runs import cfl_limit, n_steps, source_coefficients
-from .schemes import simulate
+
+# The parse imports this module (for the stress experiments' check()): the compiled
+# schemes (numba) are imported by the functions that run them, as in nlsph.ch2.runs.
 
 GROWTH = 10.0                          # max|U^n| > GROWTH: unstable (exact max|u| = 1)
 C_PRIME = 2.0 / 3.0                    # ||c'||_inf for c = cos(2x)/3 (Lemmas 2 and 6)
@@ -66,6 +68,8 @@ def stress_run(model: str, scheme: int, N: int, R: float, c_dt: float, T: float,
     dict with error (max error of the last kept iterate at its time), umax, steps,
     unstable_step (-1: reached T), steps_done, dt and optionally history.
     """
+    from .schemes import simulate
+
     kernel = get_kernel(KERNEL[model])
     h = 2.0 * math.pi / N
     steps = n_steps(h, c_dt, T)
@@ -142,6 +146,8 @@ def maximum_principle(model: int, scheme: int, mu: float, c: float = 0.7, n: int
 
     dt = c_dt times the Lemma-2/6 bound on the minimum spacing (Model II's bound with
     mu = |c|).  Returns (max overshoot over the steps, unstable_step)."""
+    from .schemes import simulate
+
     rng = np.random.default_rng(seed)
     h = 2 * math.pi / n
     x0 = np.sort((np.arange(n) + 0.4 * rng.uniform(-1, 1, n)) * h)
@@ -172,7 +178,7 @@ def step_operator(model: str, scheme: int, N: int, R: float, t: float,
     kernel = get_kernel(KERNEL[model])
     h = 2.0 * math.pi / N
     s0, c0 = np.sin(0.5 * h * np.arange(N)), np.cos(0.5 * h * np.arange(N))
-    from .schemes import positions
+    from .schemes import positions, simulate
     x = np.empty(N)
     positions(s0, c0, t, x, float(sources.FIELDS[2]))
     coef = np.zeros((2, 3, 3), complex)

@@ -15,13 +15,16 @@ Per (model, horizon, N), with dt_bound = e^{-T} h / mu (Model I) or e^{-T} h / (
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from ... import stability
 from .. import stress
 from ..runs import cfl_limit
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Lemma 2 (Model I) and Lemma 6 (Model II) CFL bounds; section 2.3 problem"
 
@@ -42,6 +45,8 @@ def estimate(cfg: dict) -> dict:
 
 def run(cfg: dict) -> xr.Dataset:
     """First unstable dt / dt_bound per (model, horizon, N), by time stepping and by the step matrix."""
+    import xarray as xr
+
     models, horizons, Ns = list(cfg["models"]), list(cfg["horizons"]), [int(n) for n in cfg["N"]]
     T, scheme, delta = cfg.get("T", 1.0), int(cfg.get("scheme", 1)), cfg.get("delta", 0.2)
     ratios = [float(r) for r in cfg["ratios"]]

@@ -8,13 +8,16 @@ spacing (>= (1 - 2a) h) inside the CFL bound of Lemmas 2 and 6.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from ... import stability
 from ...rates import lsq_order, verdict as rate_verdict
 from .. import stress
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Theorems 1-3 (Model I) and 4-6 (Model II) on non-uniform particles (section 2.2)"
 WINDOW = (0.8, 1.2)
@@ -31,6 +34,8 @@ def estimate(cfg: dict) -> dict:
 
 def run(cfg: dict) -> xr.Dataset:
     """error(model, horizon, amplitude, seed, N) and the least-squares orders against h."""
+    import xarray as xr
+
     models, horizons = list(cfg["models"]), list(cfg["horizons"])
     amps, seeds, Ns = (np.asarray(cfg[k]) for k in ("amplitudes", "seeds", "N"))
     scheme, delta = int(cfg.get("scheme", 1)), cfg.get("delta", 0.2)

@@ -10,12 +10,16 @@ solution, which the scheme does not approach (order 0: the O(delta) model error)
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from ... import stability
 from ...rates import lsq_order, verdict as rate_verdict
 from .. import stress
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Theorems 1 and 4 (fixed horizon), Theorems 2-3 and 5-6 (AC limit) at extreme horizons"
 CASES = {                           # (horizon, local source?) -> expected order in h, window
@@ -35,6 +39,8 @@ def estimate(cfg: dict) -> dict:
 
 def run(cfg: dict) -> xr.Dataset:
     """error(model, case, N) for the three (horizon, source) cases of ``CASES``."""
+    import xarray as xr
+
     models, Ns = list(cfg["models"]), np.asarray(cfg["N"], int)
     scheme = int(cfg.get("scheme", 1))
     h = 2 * np.pi / Ns

@@ -9,13 +9,16 @@ from t = ln(1 / (c_dt mu)) on: the experiment shows when that matters.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from ... import stability
 from .. import stress
 from ..runs import n_steps
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Lemma 2 and Lemma 6 stability estimate ||U^n|| <= (1 + dt ||c'||)^n (...) beyond T = 1"
 
@@ -33,6 +36,8 @@ def estimate(cfg: dict) -> dict:
 
 def run(cfg: dict) -> xr.Dataset:
     """Error at each time in ``times`` (one run per time) and max|U^n| of the longest run."""
+    import xarray as xr
+
     models, horizons, N = list(cfg["models"]), list(cfg["horizons"]), int(cfg["N"])
     times = np.asarray(cfg["times"], float)
     scheme, delta = int(cfg.get("scheme", 1)), cfg.get("delta", 0.2)

@@ -10,13 +10,16 @@ particles, no source, discontinuous data) with mu = f |c| for schemes (2.21), (2
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from ... import stability
 from ...rates import lsq_order
 from .. import sources, stress
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Lemma 6 (positivity needs mu >= ||c - b||_inf); maximum principle for constant c"
 
@@ -32,6 +35,8 @@ def estimate(cfg: dict) -> dict:
 
 def run(cfg: dict) -> xr.Dataset:
     """error(horizon, mu, N), dt over the critical dt, and the constant-c overshoot per scheme and mu."""
+    import xarray as xr
+
     horizons, Ns = list(cfg["horizons"]), np.asarray(cfg["N"], int)
     fac = np.asarray(cfg["mu_factors"], float)
     mus = fac * sources.MU

@@ -18,7 +18,6 @@ from nlsph.timing import median_time
 from nlsph.workprecision import dataset
 
 from .. import sources
-from ..baseline import simulate_numpy
 from ..kernels import get_kernel
 from ..labels import EQUATIONS, PATHS
 from ..runs import _warmup, n_steps, simulate_run, source_coefficients
@@ -42,7 +41,7 @@ def estimate(cfg: dict) -> dict:
     return {"mem_mb": 400, "runtime": 1 + steps * runs * 2e-8}
 
 
-def _baseline(model, kernel_name, scheme, N, R, c_dt, T, local):
+def _baseline(simulate_numpy, model, kernel_name, scheme, N, R, c_dt, T, local):
     kernel = get_kernel(kernel_name)
     coef = source_coefficients(model, kernel_name, scheme, float(R), local)
     h = 2.0 * math.pi / N
@@ -55,6 +54,9 @@ def _baseline(model, kernel_name, scheme, N, R, c_dt, T, local):
 
 def run(cfg: dict):
     """Error, median time and spread per (model, scheme, horizon, N), and the NumPy baseline."""
+    # imported here, before any timing, not at the parse: it uses the compiled cutoff (numba)
+    from ..baseline import simulate_numpy
+
     _warmup()
     T, reps = cfg.get("T", 1.0), int(cfg.get("repeats", 3))
     rows = []
@@ -73,8 +75,8 @@ def run(cfg: dict):
                     row = {"method": method, "size": N, "error": runs[-1]["error"],
                            "time_s": times[len(times) // 2], "time_spread_s": times[-1] - times[0]}
                     if N <= cfg.get("baseline_N_max", 0):
-                        tb, sb, eb = median_time(lambda: _baseline(model, kernel, scheme, N, R, c_dt, T,
-                                                                   local), reps)
+                        tb, sb, eb = median_time(lambda: _baseline(simulate_numpy, model, kernel, scheme, N, R,
+                                                                   c_dt, T, local), reps)
                         row.update(baseline_time_s=tb, baseline_spread_s=sb, baseline_error=eb)
                     rows.append(row)
     ds = dataset(rows, "N", "chapter 2: Model I/II particle schemes", "vectorized NumPy updates", reps)
