@@ -24,7 +24,9 @@ from math import factorial, pi
 from typing import Callable
 
 import numpy as np
-from scipy.special import fresnel, roots_legendre
+
+# scipy.special is imported where used (radial_rule, _exp_moment_frac15): the parse imports
+# this module for the kernel names (nlsph.ch3.experiments.check).
 
 _T_SERIES = 2.0
 _N_SERIES = 17
@@ -112,6 +114,8 @@ class Kernel:
 
     def radial_rule(self, q: int):
         """Nodes r and weights such that ``sum wts g(r) ~ int_0^1 p(r) r g(r) dr`` (unnormalised)."""
+        from scipy.special import roots_legendre
+
         # r = u^2: int_0^1 r^{1-beta} h(r) dr = int_0^1 2 u^{3 - 2 beta} h(u^2) du, smooth for beta <= 3/2
         x, wx = roots_legendre(q)
         u = 0.5 * (1.0 + x)
@@ -141,6 +145,8 @@ def _exp_moment_frac1(t):
 
 
 def _exp_moment_frac15(t):
+    from scipy.special import fresnel
+
     # int_0^1 r^{-1/2} e^{itr} dr = 2 int_0^1 e^{itu^2} du = 2 sqrt(pi/(2|t|)) (C(z) + i sgn(t) S(z))
     at = np.abs(t)
     s, c = fresnel(np.sqrt(2.0 * at / pi))

@@ -32,7 +32,6 @@ quadrature of Lemma 9 used to verify the expansion.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import roots_legendre
 
 from .kernels import Kernel, get
 
@@ -238,6 +237,8 @@ def half_disk_symbol_quadrature(xi, n_angle, kernel, delta: float, q_r: int = 80
     returns the vector ``d`` of the explicit adjoint ``D^n_delta u -> d . u_hat``,
     ``D u(x) = 2 int_H w_delta s/|s| . (u(x) - u(x-s)) ds`` (section 3.1.2).
     """
+    from scipy.special import roots_legendre     # here, not at the parse (nlsph.ch3.kernels)
+
     kern = _as_kernel(kernel)
     xi_in = np.asarray(xi, float)
     xs = xi_in.reshape(-1, 2) * delta

@@ -10,12 +10,16 @@ decaying like exp(-|xi|/2) (seeded).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
 from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Theorem 8; notes item 18"
 
@@ -35,6 +39,8 @@ def random_field(N, seed, decay=0.5):
 
 def run(cfg: dict) -> xr.Dataset:
     """Decomposition checks against delta for each field and n."""
+    import xarray as xr
+
     deltas = np.asarray(cfg["delta"], float)
     angles = fields.n_angles(cfg)
     N = int(cfg["N"])

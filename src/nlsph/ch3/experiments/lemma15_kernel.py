@@ -15,10 +15,14 @@ quadrature (algebraic weight for the fractional kernels); scaling
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 from ..kernels import REGISTRY, SINE_1D, Kernel
 from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Lemma 15 (3.25); Lemma 16 (3.26)-(3.28); sine example of section 3.3"
 TEST_MODES = ((1.0, 1.0), (3.0, 0.5), (7.0, 0.25))     # (xi, amplitude)
@@ -82,6 +86,8 @@ def one_sided_symbol_sq(kern: Kernel, xi, sign: int):
 
 def run(cfg: dict) -> xr.Dataset:
     """rho on a grid, its mass and minimum, and E+, E-, bond form per kernel and delta."""
+    import xarray as xr
+
     names = list(cfg["kernels"])
     a = (np.arange(cfg["n_a"]) + 0.5) / cfg["n_a"]
     deltas = np.asarray(cfg["delta_energy"], float)

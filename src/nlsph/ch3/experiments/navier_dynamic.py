@@ -10,12 +10,15 @@ against twice as many).  Reported: ||u_delta - u||_{L2(0,T;L2)}, ||(u_delta - u)
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
-from scipy.special import roots_legendre
 
 from .. import fields, solvers, symbols
 from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
+
+if TYPE_CHECKING:  # xarray and scipy are imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Propositions 5-6; (3.23)-(3.24); notes items 16-17"
 
@@ -47,6 +50,9 @@ def _errors(lam, lam0, g, h, f, mu, ll, t, wt):
 
 def run(cfg: dict) -> xr.Dataset:
     """Time-integrated errors against delta per Lame lambda and n."""
+    import xarray as xr
+    from scipy.special import roots_legendre
+
     deltas = np.asarray(cfg["delta"], float)
     angles = fields.n_angles(cfg)
     lames = np.asarray(cfg["lame_lambda"], float)

@@ -8,18 +8,24 @@ with ``||v||_{V_delta}^2 = ||v||^2 + E_delta(v)``, ``E_delta(v) = (M_delta v, v)
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
 from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Proposition 4; Lemmas 12-14; (3.19)-(3.22); notes item 16"
 
 
 def run(cfg: dict) -> xr.Dataset:
     """L2 and energy errors of the nonlocal Navier solution against delta."""
+    import xarray as xr
+
     deltas = np.asarray(cfg["delta"], float)
     angles = fields.n_angles(cfg)
     lames = np.asarray(cfg["lame_lambda"], float)

@@ -10,11 +10,15 @@ against the local Stokes solution (asymptotic compatibility, order delta).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from .. import fields, solvers, symbols
 from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Lemma 11 / Proposition 1 with Fourier truncation; discussion section 3.4 (asymptotic compatibility)"
 
@@ -53,6 +57,8 @@ def rel(u, ref):
 
 def run(cfg: dict) -> xr.Dataset:
     """Error against N at fixed delta, and along the joint path delta -> 0, N -> oo."""
+    import xarray as xr
+
     kern, d, th = cfg["kernel"], float(cfg["delta"]), np.pi * float(cfg["n_angle_over_pi"])
     Nref = int(cfg["N_ref"])
     Ns = np.asarray(cfg["N"], int)

@@ -6,12 +6,16 @@ local solution's norms, local divergence of u_delta relative to ||f||.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
 from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Proposition 1 (3.14); Lemma 11 (3.11)-(3.12); notes items 15, 19"
 
@@ -52,6 +56,8 @@ def solve_errors(kernel, deltas, angles, N, f=None):
 
 def run(cfg: dict) -> xr.Dataset:
     """Errors of the nonlocal Stokes solution against delta for each n (Proposition 1)."""
+    import xarray as xr
+
     deltas = np.asarray(cfg["delta"], float)
     angles = fields.n_angles(cfg)
     err, ndiv, res = solve_errors(cfg["kernel"], deltas, angles, int(cfg["N"]))

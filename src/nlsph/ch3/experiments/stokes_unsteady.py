@@ -8,12 +8,16 @@ nonlocal Leray projection, end of the proof of Proposition 3).  The error
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from .. import fields, solvers, symbols
 from ..fields import l2sq
 from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Propositions 2-3; (3.15)-(3.16); nonlocal Leray projector P_delta"
 
@@ -28,6 +32,8 @@ def initial_velocity(N):
 
 def run(cfg: dict) -> xr.Dataset:
     """Relative L2(0,T;L2) velocity error and the initial-data projection error against delta."""
+    import xarray as xr
+
     deltas = np.asarray(cfg["delta"], float)
     angles = fields.n_angles(cfg)
     N, T = int(cfg["N"]), float(cfg["T"])

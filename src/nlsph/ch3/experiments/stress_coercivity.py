@@ -12,13 +12,17 @@ of the Stokes and Navier solutions for a broadband force (seeded, f_hat ~ 1/(1+|
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from ... import stability
 from .. import fields, solvers, symbols
 from ..fields import l2sq
 from ..kernels import REGISTRY
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Theorem 7 (half-disk coercivity) against the full-disk gradient (3.1); (3.11), (3.21)"
 COERCIVE = 0.5          # min |lam| below this: the gradient is called non-coercive at that (N, delta)
@@ -56,6 +60,8 @@ def _inv_norm(A):
 
 def run(cfg: dict) -> xr.Dataset:
     """Coercivity, conditioning and errors per (gradient, kernel, N, delta)."""
+    import xarray as xr
+
     kernels, Ns, deltas = list(cfg["kernels"]), [int(n) for n in cfg["N"]], np.asarray(cfg["delta"], float)
     mu, lame = float(cfg.get("mu", 1.0)), float(cfg.get("lame_lambda", 1.0))
     theta = float(cfg.get("n_angle_over_pi", 0.0)) * np.pi

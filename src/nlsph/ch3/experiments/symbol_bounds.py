@@ -14,12 +14,16 @@ which also verifies the Jacobi-Anger evaluation.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from .. import symbols
 from ..kernels import get
 from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
+    import xarray as xr
 
 THESIS = "Theorem 7; Lemma 9; Lemma 10 (3.6)-(3.7); (3.1); (3.8); notes items 12-14"
 OPS = ("half", "full", "star")
@@ -87,6 +91,8 @@ def verification(kernel, rng, n_sample=24, q=(120, 160)):
 
 def run(cfg: dict) -> xr.Dataset:
     """Bounds of |lam| against delta for each kernel and operator (Theorem 7)."""
+    import xarray as xr
+
     kernels = list(cfg["kernels"])
     deltas = np.asarray(cfg["delta"], float)
     K = int(cfg["K"])
