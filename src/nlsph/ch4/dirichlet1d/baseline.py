@@ -8,7 +8,6 @@ instead of the banded LU of LAPACK.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse.linalg as spla
 
 from .kernels import Kernel
 from .operators import BETA_MAX, assemble, band_to_sparse, boundary_source
@@ -35,6 +34,8 @@ def solve_sparse(method: str, kernel: Kernel, delta: float, m: int, problem: Pro
     >>> from nlsph.ch4.dirichlet1d.problems import HOMOGENEOUS
     >>> x, u = solve_sparse("proposed", get_kernel("constant"), 0.1, 16, HOMOGENEOUS)
     """
+    import scipy.sparse.linalg as spla      # here, not at the parse (work_precision_ch4_1d)
+
     x, B = assemble(method, kernel, delta, m, beta_max)
     A = band_to_sparse(B).tocsc()
     rhs = problem.f(x)

@@ -12,14 +12,17 @@ inhomogeneous routes of section 4.1.
 from __future__ import annotations
 
 import logging
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from .kernels import get_kernel
 from .operators import BETA_MAX
 from .problems import HOMOGENEOUS, INHOMOGENEOUS
 from .solve import ROUTES, solve
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module (nlsph.ch4.experiments.dirichlet_1d)
+    import xarray as xr
 
 LOG = logging.getLogger(__name__)
 THESIS = ("Propositions 9, 10, 11 (eqs. 4.2/4.3, 4.5, 4.6/4.7); inhomogeneous data by lifting and "
@@ -37,6 +40,8 @@ def _levels(method, kernel, delta, ms, problem, route, beta_max):
 
 def run(cfg: dict) -> xr.Dataset:
     """Run the experiment; see the module docstring.  ``cfg`` is the config block."""
+    import xarray as xr
+
     deltas = np.asarray(cfg["deltas"], float)
     methods = list(cfg["methods"])
     kernels = list(cfg["kernels"])

@@ -21,13 +21,15 @@ For ``morris`` the end nodes carry u = 0 and are removed before the checks.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
-import xarray as xr
 
 from .kernels import get_kernel
 from .operators import BETA_MAX, assemble, b_delta, band_to_sparse
+
+if TYPE_CHECKING:  # scipy and xarray are imported where used: the parse imports this module
+    import xarray as xr
 
 THESIS = "(A2), (A3), (A2s), Lemma 17 (comparison principle), Lemma 19, Theorem 11, Proposition 8"
 
@@ -55,6 +57,9 @@ def a2s_continuum(x, delta, kernel, n_bisect: int = 60):
 
 def _power_norm(S, w, iters: int, seed: int = 0):
     """||S^-1|| in the omega-weighted 2-norm: largest singular value of W^1/2 S^-1 W^-1/2."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
     lu = spla.splu(sp.csc_matrix(S))
     sw = np.sqrt(w)
     v = np.random.default_rng(seed).standard_normal(S.shape[0])
@@ -69,6 +74,9 @@ def _power_norm(S, w, iters: int, seed: int = 0):
 
 def check_operator(method, kernel, delta, m, dense_max, iters, beta_max=BETA_MAX):
     """All checks of one discrete operator; returns a dict of scalars."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
     x, B = assemble(method, kernel, delta, m, beta_max)
     S = band_to_sparse(B).tocsr()
     N = x.size - 1
@@ -126,6 +134,8 @@ KEYS = ("a2_row_margin", "a3_column_margin", "a3_column_margin_layer", "lemma19_
 
 def run(cfg: dict) -> xr.Dataset:
     """Run the checks for all (kernel, method, delta) of ``cfg``."""
+    import xarray as xr
+
     deltas = np.asarray(cfg["deltas"], float)
     kernels, methods = list(cfg["kernels"]), list(cfg["methods"])
     m = int(cfg["m"])

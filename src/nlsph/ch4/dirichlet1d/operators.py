@@ -22,11 +22,14 @@ discrete operators are exact on quadratics, everywhere, for every delta and h
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse as sp
 
 from .kernels import Kernel
+
+if TYPE_CHECKING:  # scipy is imported where used: the parse imports this module (checks)
+    import scipy.sparse as sp
 
 METHODS = ("proposed", "constant", "morris", "morris_capped")
 BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), notes item 21
@@ -253,6 +256,8 @@ def quadrature_band(N: int, m: int, kappa: np.ndarray, delta: float) -> np.ndarr
 
 def band_to_sparse(B: np.ndarray) -> sp.csr_matrix:
     """CSR matrix of a row band B[i, m + o] = M[i, i + o]."""
+    import scipy.sparse as sp
+
     n, w = B.shape
     m = (w - 1) // 2
     i = np.repeat(np.arange(n), w)
@@ -263,6 +268,8 @@ def band_to_sparse(B: np.ndarray) -> sp.csr_matrix:
 
 def solve_band(B: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     """Direct banded LU solve of M u = rhs, M given by its row band (scipy.linalg.solve_banded)."""
+    import scipy.linalg as sla
+
     n, w = B.shape
     m = (w - 1) // 2
     ab = np.zeros((w, n))

@@ -11,12 +11,16 @@ as delta -> 0.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from .kernels import get_kernel
 from .operators import BETA_MAX, b_delta, continuum_apply
 from .problems import HOMOGENEOUS
+
+if TYPE_CHECKING:  # imported in run(): the parse imports this module (nlsph.ch4.experiments.dirichlet_1d_truncation)
+    import xarray as xr
 
 THESIS = "Lemma 20 (truncation error profile); truncation of (4.5) and (4.7) (Propositions 10, 11)"
 
@@ -28,6 +32,8 @@ def truncation_error(method, kernel, delta, x, beta_max=BETA_MAX, problem=HOMOGE
 
 def run(cfg: dict) -> xr.Dataset:
     """Profiles T(x = xi delta) and T(x = 1 - xi delta), bulk and layer maxima, Lemma 20 ratio."""
+    import xarray as xr
+
     deltas = np.asarray(cfg["deltas"], float)
     kernels, methods = list(cfg["kernels"]), list(cfg["methods"])
     n_xi = int(cfg.get("n_xi", 300))

@@ -22,10 +22,9 @@ against the manufactured solution.  The default grid (box 4) is untouched.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse.linalg as spla
-import xarray as xr
 
 from ... import stability
 from ..dirichlet1d import shifted
@@ -33,8 +32,11 @@ from ..dirichlet1d.kernels import get_kernel
 from ..dirichlet1d.operators import METHODS, check_delta
 from ..dirichlet1d.problems import HOMOGENEOUS
 from ..dirichlet2d import manufactured as mf
-from ..dirichlet2d.baseline import sparse_matrix
-from ..dirichlet2d.solver import Discretization, gmres_right
+
+# The parse imports this module for check() and estimate(): the 2D solver (numba), scipy
+# and xarray are imported by the functions that use them.
+if TYPE_CHECKING:
+    import xarray as xr
 
 THESIS = ("Section 4.1: (4.2)-(4.3) proposed, (4.5) constant, (4.6)-(4.7) Morris (capped: notes item 21); "
           "2D: §4.2.1 hole, (4.10) proposed, Morris (4.6) in 2D")
@@ -98,6 +100,8 @@ def estimate(cfg: dict) -> dict:
 
 
 def _run_1d(cfg: dict):
+    import xarray as xr
+
     methods, deltas, eps = list(cfg["methods"]), np.asarray(cfg["deltas"], float), np.asarray(cfg["eps"], float)
     kernel = get_kernel(cfg.get("kernel", "constant"))
     m = int(cfg["m"])
@@ -139,6 +143,8 @@ def _run_1d(cfg: dict):
 
 def _inverse_norm_inf(lu, n: int) -> float:
     """||A^-1||_inf = ||A^-T||_1 by Higham-Tisseur (onenormest, t = 2) with a fixed seed (reproducible)."""
+    import scipy.sparse.linalg as spla
+
     op = spla.LinearOperator((n, n), matvec=lambda v: lu.solve(v, "T"), rmatvec=lu.solve, dtype=float)
     state = np.random.get_state()
     np.random.seed(0)
@@ -150,6 +156,11 @@ def _inverse_norm_inf(lu, n: int) -> float:
 
 def case_2d(method: str, delta: float, N: int, n_ring: int, eps: float) -> dict:
     """One 2D case: the ring n_ring at eps h from the circle (see :func:`ring`); scalars of ``run``."""
+    import scipy.sparse.linalg as spla
+
+    from ..dirichlet2d.baseline import sparse_matrix
+    from ..dirichlet2d.solver import Discretization, gmres_right
+
     h = 1.0 / (math.sqrt(n_ring) - eps)
     D = Discretization(method, delta, N, box=N * h)
     dist = (D.r - 1.0) / D.h
@@ -187,6 +198,8 @@ PER_EPS = ("distance_2d", "next_distance_2d", "n_closest_2d", "box_2d", "n_unkno
 
 
 def _run_2d(cfg: dict):
+    import xarray as xr
+
     methods, eps = list(cfg["methods_2d"]), np.asarray(cfg["eps_2d"], float)
     delta, N = float(cfg["delta_2d"]), grid_size(cfg)
     n_ring, gap = ring(N, float(eps.max()))
@@ -219,6 +232,8 @@ def _run_2d(cfg: dict):
 
 def run(cfg: dict) -> xr.Dataset:
     """1D: cond, ||M^-1||, ||M|| and error per (method, delta, eps); 2D (if configured): the ``*_2d`` arrays."""
+    import xarray as xr
+
     ds, cases, kernel, m = _run_1d(cfg)
     attrs = {}
     if "eps_2d" in cfg:

@@ -13,12 +13,17 @@ m = ``continuum_m``).  2D: the manufactured solution of ``dirichlet_2d``.
 from __future__ import annotations
 
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
+from . import METHODS_1D, METHODS_2D
 from . import layouts as lo
-from . import schemes as sc
+
+# The parse imports this module for check(), estimate_dim() and levels_dim(): the particle
+# operators (scipy) and xarray are imported by the functions that use them.
+if TYPE_CHECKING:
+    import xarray as xr
 
 PATH = "h=delta^2"
 # thesis' continuum orders (Props 9-12, §4.2.1) that a consistent particle scheme would keep
@@ -42,7 +47,7 @@ def sweep(cfg: dict, dim: int) -> list[tuple[str, float, float]]:
 def check(name: str, cfg: dict) -> None:
     """Grid sizes L/h must be integers; delta below 1/2 (1D) or 1 (2D); methods per dimension."""
     dim = 1 if name.endswith("1d") else 2
-    methods = sc.METHODS_1D if dim == 1 else sc.METHODS_2D
+    methods = METHODS_1D if dim == 1 else METHODS_2D
     for m in cfg["methods"]:
         if m not in methods:
             raise ValueError(f"method {m!r} is not defined in {dim}D; choose from {methods}")
@@ -103,6 +108,8 @@ def _describe(ds, spec):
 
 def _one_set(dim, cfg, d, N, layout, seed, methods, kernel, problem, continuum):
     """All methods on one particle set: dict method -> dict of scalars."""
+    from . import schemes as sc
+
     a = lo.layout_amplitude(layout)
     rng = np.random.default_rng(seed)
     if dim == 1:
@@ -174,6 +181,8 @@ def _continuum_1d(cfg, d, methods):
 
 def run_level_dim(dim: int, lv: dict) -> xr.Dataset:
     """One (ratio, delta): every method on every layout and seed."""
+    import xarray as xr
+
     d, N = float(lv["delta"]), int(round(lv["N"]))
     kernel = lo.get_kernel(dim, lv.get("kernel", "linear"))
     methods, layouts, seeds = lv["methods"], lv["layouts"], lv["seeds"]
@@ -217,6 +226,10 @@ def run_level_dim(dim: int, lv: dict) -> xr.Dataset:
 
 def merge_dim(dim: int, cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
     """error(method, layout, ratio, delta) etc. from the levels (NaN where a level was not run)."""
+    import xarray as xr
+
+    from .schemes import BETA_MAX
+
     ratios = _ratio_labels(cfg)
     deltas = sorted({round(float(p.attrs["delta"]), 12) for p in parts}, reverse=True)
     methods, layouts, seeds = list(cfg["methods"]), list(cfg["layouts"]), list(cfg["seeds"])
@@ -250,7 +263,7 @@ def merge_dim(dim: int, cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
     ds["expected_order"] = ("method", [exp[m] for m in methods],
                             {"long_name": "continuum order (thesis; dirichlet_1d/dirichlet_2d)", "units": "1"})
     ds.attrs["kernel"] = cfg.get("kernel", "linear")
-    ds.attrs["beta_max"] = sc.BETA_MAX
+    ds.attrs["beta_max"] = BETA_MAX
     _describe(ds, {})
     ds.attrs["thesis_reproduces"] = (
         "beyond the thesis (issue 13): the chapter-4 Dirichlet closures (4.3)/(4.10), (4.5), "

@@ -35,10 +35,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.spatial import cKDTree
 
+from . import METHODS_1D, METHODS_2D  # noqa: F401  (METHODS_1D: re-exported)
 from .layouts import L_BOX, RadialKernel
 
-METHODS_1D = ("proposed", "proposed_volfrac", "constant", "morris", "morris_capped")
-METHODS_2D = ("proposed", "proposed_volfrac", "constant", "morris", "morris_capped", "morris_radial")
 BETA_MAX = 1.5
 
 
