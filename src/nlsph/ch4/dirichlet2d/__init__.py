@@ -5,3 +5,7 @@
 (the three discrete operators and the GMRES solve), ``experiments`` (``run``,
 ``run_table``, ``check``, tables), ``figures``.
 """
+
+# The boundary treatments of ``solver``, defined here so that the parse (``experiments.levels``)
+# reads them without importing the compiled solver.
+METHODS = ("proposed", "morris", "constant", "morris_capped", "morris_radial")

@@ -11,13 +11,17 @@ from __future__ import annotations
 
 import resource
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
-from . import geometry as geo
+from . import METHODS
 from . import manufactured as mf
-from .solver import METHODS, Discretization
+
+# The parse imports this module for check(), estimate() and levels(): the geometry and the
+# solver (numba, scipy) and xarray are imported by the functions that use them.
+if TYPE_CHECKING:
+    import xarray as xr
 
 PAPER_TABLE = {0.1: 2.9749e-04, 0.05: 3.7654e-05, 0.025: 4.7393e-06, 0.0125: 5.9457e-07}
 EXPECTED_ORDER = {"proposed": 2.0, "morris": 1.0, "constant": 1.0,  # thesis Prop. 12 and §4.2.1
@@ -53,6 +57,8 @@ def morris_truncation_at_xstar(delta: float, eps: float) -> tuple[float, float]:
     by the ball and lens rules (no grid).  Also returns the leading term the thesis
     writes, w d1u(x*) times the bracket, which grows like 1/delta.
     """
+    from . import geometry as geo
+
     x = np.array([[1.0 + eps, 0.0]])
     w = geo.kernel_value(delta)
     bz1, bz2, bw = geo.ball_rule(delta, n_r=24, n_theta=128)
@@ -68,6 +74,10 @@ def morris_truncation_at_xstar(delta: float, eps: float) -> tuple[float, float]:
 
 def run_table(cfg: dict) -> xr.Dataset:
     """The bracket of §4.2.1: value(delta), value_quad(delta), paper_value(delta)."""
+    import xarray as xr
+
+    from . import geometry as geo
+
     deltas = np.asarray(cfg["deltas"], float)
     ratio = cfg.get("eps_ratio", 1.0 / 3.0)
     v = np.array([geo.table_integral_closed(d, ratio * d) for d in deltas])
@@ -94,6 +104,8 @@ def run_table(cfg: dict) -> xr.Dataset:
 
 # ----------------------------------------------------------------------------- solves
 def _solve_one(method, delta, N):
+    from .solver import Discretization
+
     t0 = time.perf_counter()
     D = Discretization(method, delta, N)
     x1, x2 = D.x[:, 0], D.x[:, 1]
@@ -158,6 +170,8 @@ def run_level(lv: dict) -> xr.Dataset:
     over the common nodes (it estimates the error of the coarser grid, so it bounds
     the finer grid's discretization error when the discretization converges).
     """
+    import xarray as xr
+
     meth, d = lv["method"], float(lv["delta"])
     Nc = int(round(4 * lv["h_ratio"] / d))
     out = dict.fromkeys(SCALARS, np.nan)
@@ -196,6 +210,8 @@ def run_level(lv: dict) -> xr.Dataset:
 
 def merge(cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
     """The (method, delta) arrays of ``dirichlet_2d.nc`` from the levels, in ``levels(cfg)`` order."""
+    import xarray as xr
+
     methods = list(cfg.get("methods", METHODS))
     deltas = np.asarray(cfg["deltas"], float)
     by = {(p.attrs["method"], float(p.attrs["delta"])): p for p in parts}

@@ -36,11 +36,11 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from . import METHODS
 from . import geometry as geo
 from .weights import (REGION_BALL, REGION_BALL_OMEGA, REGION_STRIP, base_weights, fit_weights,
                       offsets)
 
-METHODS = ("proposed", "morris", "constant", "morris_capped", "morris_radial")
 BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), notes item 21
 L_BOX = 4.0
 

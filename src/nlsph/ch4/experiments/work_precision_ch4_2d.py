@@ -10,7 +10,6 @@ from __future__ import annotations
 from nlsph.workprecision import dataset
 
 from ..dirichlet2d.experiments import check as _check
-from ..dirichlet2d.work import work_precision
 
 
 def check(name: str, cfg: dict) -> None:
@@ -23,6 +22,8 @@ def estimate(cfg: dict) -> dict:
 
 
 def run(cfg: dict):
+    from ..dirichlet2d.work import work_precision      # the solver (numba): here, not at the parse
+
     reps = int(cfg.get("repeats", 3))
     rows = work_precision(cfg["deltas"], h_ratio=cfg["h_ratio"], methods=cfg["methods"], repeats=reps,
                           baseline_max_unknowns=int(cfg.get("baseline_max_unknowns", 25000)),
