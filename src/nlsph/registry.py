@@ -8,6 +8,12 @@ optionally ``levels(cfg) -> {level: level_cfg}``, ``run_level(level_cfg)`` and
 "runtime"}`` for the resource guard.  :func:`plan` turns the registry and a config
 into concrete :class:`Job` objects; ``workflow/rules/common.smk`` turns those into
 rules.  Names are stable: config key = module = rule = ``results/<dir>/<name>.nc``.
+
+Every Snakemake invocation (and every cluster job step) parses the workflow, which
+imports the registries and each configured experiment's module for ``check``,
+``estimate`` and ``levels``.  Those modules, and what they import at module level, use
+only the standard library and NumPy: numba-compiled code, scipy, xarray and pandas are
+imported inside the functions that run in the job (``tests/test_parse_imports.py``).
 """
 
 from __future__ import annotations
