@@ -131,11 +131,11 @@ for _rule, _jobs in RULES.items():
                 _j.log,
             benchmark:
                 _j.benchmark
-            threads: _j.threads
             # the greedy scheduler ranks ready jobs by (priority, input size): a summary
             # reads small files and, without this, waits behind every figure; the
             # 3-s symbol benchmark of benchmark_ch3 then ran alone at the end of the run
             priority: 1 if _j.role == "summary" else 0
+            threads: _j.threads
             resources:
                 mem_mb=_j.resources.get("mem_mb", 1000),
                 runtime=time_limit(_j.resources.get("runtime", 10)),
