@@ -108,6 +108,20 @@ def caption(job):
     return rst_text(" ".join(p for p in parts if p))
 
 
+# The greedy scheduler ranks ready jobs by (priority, input size). Ranked by size, the
+# chapter-3 experiments (few source files) ran last, and after them benchmark_ch3's 3-s
+# symbol benchmark ran alone at the end of the run, one core idle: a chapter's summary
+# and the experiments it reads go first.
+FIRST = {
+    p for j in JOBS if j.role == "summary" and j.block != "global" for p in j.inputs
+}
+
+
+def priority(job):
+    first = job.role == "summary" and job.block != "global"
+    return 1 if first or FIRST.intersection(job.outputs.values()) else 0
+
+
 RULES = defaultdict(list)
 for _job in JOBS:
     RULES[_job.rule].append(_job)
@@ -131,10 +145,7 @@ for _rule, _jobs in RULES.items():
                 _j.log,
             benchmark:
                 _j.benchmark
-            # the greedy scheduler ranks ready jobs by (priority, input size): a summary
-            # reads small files and, without this, waits behind every figure; the
-            # 3-s symbol benchmark of benchmark_ch3 then ran alone at the end of the run
-            priority: 1 if _j.role == "summary" else 0
+            priority: priority(_j)
             threads: _j.threads
             resources:
                 mem_mb=_j.resources.get("mem_mb", 1000),
