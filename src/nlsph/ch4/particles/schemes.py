@@ -275,9 +275,9 @@ def solve_direct(A, f):
 
 #: delta/h from which the 2D particle systems are preconditioned by Jacobi instead of AMG:
 #: with about pi (delta/h)^2 = 200 neighbours per row the matrix is so strongly
-#: diagonally dominant that diagonal scaling needs 30-120 GMRES iterations, which cost
+#: diagonally dominant that diagonal scaling needs 30-60 GMRES iterations, which cost
 #: less than the smoothed-aggregation set-up and V-cycles on these dense rows
-#: (r8-0.32: 8.4 s against 10.6 s); at delta/h = 4 Jacobi needs 8 times the time of AMG.
+#: (level r8-0.32: 7.6 s against 11.1 s); at delta/h = 4 Jacobi needs 8 times the time of AMG.
 JACOBI_MIN_RATIO = 8.0
 
 
