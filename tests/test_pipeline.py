@@ -3,6 +3,7 @@ isolated copy, exact rerun sets after edits, one job per level, corrupt inputs, 
 fresh clone of the repository that is up to date."""
 
 import os
+import re
 import shutil
 import subprocess
 
@@ -68,6 +69,27 @@ def test_snakemake_stops_before_any_job(tmp_path):
     assert out.returncode != 0
     assert "config key ch2.model2_ac: c_dt=0.5 exceeds the CFL bound" in text and "(rule model2_ac)" in text
     assert not (tmp_path / "results").exists()
+
+
+def test_chapter_summaries_and_their_experiments_go_first(tmp_path):
+    # the greedy scheduler ranks ready jobs by (priority, input size): a block summary and
+    # the experiments it reads have priority 1 so that benchmark_ch3 does not run alone at
+    # the end; the global summary, the manifest and everything else keep 0
+    out = snakemake("-n", "--forceall", "--configfile", REPO / "config/quick.yaml", "--directory", tmp_path).stdout
+    prio, rule = {}, None
+    for line in out.splitlines():
+        m = re.match(r"^(?:local)?rule (\w+):", line)
+        if m:
+            rule = m.group(1)
+        m = re.match(r"^\s+priority: (\d+)", line)
+        if m and rule:
+            prio[rule] = int(m.group(1))
+    first = {r for r, p in prio.items() if p > 0}
+    ch3 = {"symbol_bounds", "stokes_steady", "stokes_unsteady", "helmholtz", "navier_steady", "navier_dynamic",
+           "lemma15_kernel", "spectral_modes"}
+    ch2 = {"model1_fixed", "model1_ac", "model2_fixed", "model2_ac", "model_comparison"}
+    assert first == {"benchmark_ch2", "benchmark_ch3", "benchmark_ch4_2d", "dirichlet_2d"} | ch2 | ch3
+    assert "rule summary:" in out and "rule manifest:" in out      # planned, at priority 0 (not printed)
 
 
 def test_size_guard_names_key_and_can_be_overridden(tmp_path):
