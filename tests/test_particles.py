@@ -154,7 +154,7 @@ def test_v_cycle_is_pyamg_preconditioner_bit_for_bit(N, coarse):
     c = lo.lattice_normalization(k, delta, lo.L_BOX / N)
     A = sc.assemble("morris", X, V, Y, VY, delta, k, c, sc.Hole2D()).A
     np.random.seed(0)                # pyamg's spectral-radius estimate draws from it
-    ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=coarse or A.shape[0])
+    ml = pyamg.smoothed_aggregation_solver(A, **(sc.AMG_OPTIONS | {"max_coarse": coarse or A.shape[0]}))
     assert len(ml.levels) >= 3 if coarse else len(ml.levels) == 1
     b = np.random.default_rng(3).standard_normal(A.shape[0])
     ref = ml.aspreconditioner(cycle="V").matvec(b)

@@ -288,17 +288,29 @@ def jacobi_preconditioner(A):
     return spla.LinearOperator((n, n), matvec=lambda v: dinv * np.ravel(v), dtype=dinv.dtype)
 
 
+#: pyamg options of :func:`amg_preconditioner`: one Gauss-Seidel sweep before (forward) and
+#: after (backward) the coarse correction instead of pyamg's default symmetric sweeps (two
+#: each), and a sparse LU of the coarsest level instead of its pseudo-inverse by SVD. The
+#: cycle stays symmetric. Levels r4-0.1 and r2-0.05: 12-14 and 12-21 GMRES iterations
+#: against 9-13 and 9-17, 1.5-2 s less each (a fifth); on h = delta^2 no faster; errors
+#: equal those of the default cycle to 2e-8 relative (GMRES rtol 1e-8).
+AMG_OPTIONS = {"symmetry": "symmetric", "max_coarse": 500, "coarse_solver": "splu",
+               "presmoother": ("gauss_seidel", {"sweep": "forward"}),
+               "postsmoother": ("gauss_seidel", {"sweep": "backward"})}
+
+
 def amg_preconditioner(A_sym):
-    """Smoothed-aggregation V-cycle of a symmetric positive definite matrix (pyamg).
+    """Smoothed-aggregation V-cycle of a symmetric positive definite matrix (pyamg,
+    :data:`AMG_OPTIONS`).
 
     The same hierarchy and the same cycle as ``ml.aspreconditioner(cycle="V")``, applied
     by :func:`v_cycle`, which gives bit-identical results without the two residual
     norms pyamg's ``solve`` computes around each cycle (two fine-level products that
-    change nothing, about a quarter of a preconditioned GMRES iteration here).
+    change nothing).
     """
     import pyamg
 
-    ml = pyamg.smoothed_aggregation_solver(A_sym.tocsr(), symmetry="symmetric", max_coarse=500)
+    ml = pyamg.smoothed_aggregation_solver(A_sym.tocsr(), **AMG_OPTIONS)
     n = ml.levels[0].A.shape[0]
     return spla.LinearOperator((n, n), matvec=lambda b: v_cycle(ml, b), dtype=ml.levels[0].A.dtype)
 
