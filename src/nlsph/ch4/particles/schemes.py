@@ -293,7 +293,7 @@ def jacobi_preconditioner(A):
 #: each), and a sparse LU of the coarsest level instead of its pseudo-inverse by SVD. The
 #: cycle stays symmetric. Levels r4-0.1 and r2-0.05: 12-14 and 12-21 GMRES iterations
 #: against 9-13 and 9-17, 1.5-2 s less each (a fifth); on h = delta^2 no faster; errors
-#: equal those of the default cycle to 2e-8 relative (GMRES rtol 1e-8).
+#: equal those of the default cycle to 6e-8 relative (GMRES rtol 1e-8).
 AMG_OPTIONS = {"symmetry": "symmetric", "max_coarse": 500, "coarse_solver": "splu",
                "presmoother": ("gauss_seidel", {"sweep": "forward"}),
                "postsmoother": ("gauss_seidel", {"sweep": "backward"})}
