@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from nlsph import jobserver
+from nlsph import jobclient, jobserver
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -112,12 +112,12 @@ def test_cancelled_client_kills_its_job(server):
 def test_multithreaded_jobs_and_missing_servers_run_locally(tmp_path, monkeypatch):
     monkeypatch.setenv(jobserver.ENV, str(tmp_path / "nope.sock"))
     monkeypatch.setenv("OMP_NUM_THREADS", "1")
-    assert jobserver.servable() and jobserver.delegate(["x", "{}"]) is None   # no server
+    assert jobclient.servable() and jobclient.delegate(["x", "{}"]) is None   # no server
     monkeypatch.setenv("OMP_NUM_THREADS", "2")
-    assert not jobserver.servable()
+    assert not jobclient.servable()
     monkeypatch.setenv("OMP_NUM_THREADS", "1")
     monkeypatch.setenv(jobserver.ENV, "0")
-    assert not jobserver.servable()
+    assert not jobclient.servable()
 
 
 def test_socket_is_specific_to_checkout_and_environment(tmp_path):
@@ -185,8 +185,6 @@ def test_a_spawned_server_that_is_discarded_leaves_a_running_one_alone(server):
 def test_request_round_trip():
     # the client's message (nlsph.jobclient) carries argv, environment and cwd unchanged,
     # including '=' in values, empty fields and non-ASCII text
-    from nlsph import jobclient
-
     argv = ["/x/nlsph/jobs.py", json.dumps({"a": "b=c", "é": [1, 2]}), ""]
     env = {"PATH": "/bin:/usr/bin", "EQ": "a=b=c", "EMPTY": "", "UNI": "δ→h²"}
     msg = jobclient.encode_request(argv, env, "/tmp/dir with space", 0.125)

@@ -47,7 +47,8 @@ import sys
 import time
 import traceback
 
-from .jobclient import ENV, THREAD_VARS, decode_request, delegate, process_age, servable  # noqa: F401
+# the client half (the job's process: delegate, servable, the request format) is nlsph.jobclient
+from .jobclient import ENV, THREAD_VARS, decode_request
 
 #: third-party modules the server imports before it forks (never nlsph's own)
 PRELOAD = ("numpy", "scipy.sparse", "scipy.sparse.linalg", "scipy.linalg", "scipy.special",
@@ -67,11 +68,6 @@ def socket_path(cwd: str | None = None, pythonpath: str | None = None) -> str:
     key = hashlib.sha256("\0".join((sys.executable, pythonpath, cwd)).encode()).hexdigest()[:16]
     base = os.environ.get("XDG_RUNTIME_DIR") or "/tmp"
     return os.path.join(base, f"nlsph-jobs-{os.getuid()}-{key}.sock")
-
-
-# ----------------------------------------------------------------------------- client
-# The client (delegate, servable, the request format) is nlsph.jobclient: a job's process
-# imports only that module before it is served.
 
 
 # ----------------------------------------------------------------------------- server
@@ -284,12 +280,14 @@ def start(cwd: str, pythonpath: str, log: str, idle: float = 600.0) -> str | Non
     path = socket_path(cwd, pythonpath)
     proc = _SPAWNED.pop("proc", None) if _SPAWNED.get("path") == path else None
     discard()
-    try:
-        if proc is None or proc.poll() is not None:
-            raise OSError("no spawned server")
-        proc.stdin.write(b"serve\n")
-        proc.stdin.flush()
-    except OSError:
+    served = proc is not None and proc.poll() is None
+    if served:
+        try:
+            proc.stdin.write(b"serve\n")
+            proc.stdin.flush()
+        except OSError:                  # it exited in between
+            served = False
+    if not served:
         path, proc = _launch(cwd, pythonpath, log, idle, wait=False)
     t0 = time.monotonic()
     while time.monotonic() - t0 < 30:
