@@ -17,7 +17,7 @@ from nlsph import jobclient, jobserver
 
 REPO = Path(__file__).resolve().parents[1]
 
-HELPER = '''
+HELPER = r'''
 import os, sys, time
 from pathlib import Path
 
@@ -32,6 +32,30 @@ def boom(inputs, output):
 def draw(inputs, output):
     import numpy as np
     Path(output).write_text(repr(float(np.random.rand())))
+
+def drawing(inputs, output):
+    # matplotlib's defaults (not the project's style), mathtext, layout engine, both formats
+    import gc
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(layout="constrained")
+    ax.loglog([1e-3, 1e-1], [2e-6, 3e-2], "o-", label=r"$\|u_h - u\|_\infty$")
+    ax.set_xlabel(r"$\delta$"); ax.legend()
+    for fmt in ("png", "pdf"):
+        fig.savefig(f"{output}.{fmt}", format=fmt, bbox_inches="tight",
+                    metadata={"Software": None} if fmt == "png" else {"CreationDate": None})
+    Path(output).write_text(str(gc.get_freeze_count()))
+
+def compiled(inputs, output):
+    import numba, numpy as np
+    @numba.njit
+    def harmonic(n):
+        s = 0.0
+        for k in range(1, n + 1):
+            s += 1.0 / k
+        return s
+    Path(output).write_text(repr(harmonic(10**6)))
 
 def sleepy(inputs, output):
     Path(output + ".started").write_text(str(os.getpid()))
@@ -137,6 +161,23 @@ def test_global_generators_are_seeded_per_job(server):
     assert fresh.wait(60) == 0
     values = {(tmp_path / f"d{i}.txt").read_text() for i in (1, 2, 3)}
     assert len(values) == 1, values
+
+
+def test_served_figures_and_compiled_code_equal_a_fresh_process(server):
+    """The server's warm-up (a numba function, a figure drawn to memory) leaves no trace
+    in what a job computes or draws: served outputs are byte-identical to a fresh
+    process'.  A served job runs with the server's objects frozen, a fresh one without."""
+    tmp_path, path, pythonpath = server
+    nowhere = str(tmp_path / "no-server.sock")
+    for function in ("drawing", "compiled"):
+        assert run_job(tmp_path, path, pythonpath, function, f"{function}-served").wait(60) == 0
+        assert run_job(tmp_path, nowhere, pythonpath, function, f"{function}-fresh").wait(120) == 0
+    assert int((tmp_path / "drawing-served").read_text()) > 10_000
+    assert (tmp_path / "drawing-fresh").read_text() == "0"
+    for name in ("drawing.png", "drawing.pdf", "compiled"):
+        a, _, b = name.partition(".")
+        served, fresh = (tmp_path / f"{a}-{kind}{_}{b}" for kind in ("served", "fresh"))
+        assert served.read_bytes() == fresh.read_bytes(), name
 
 
 def _gone(proc, timeout=30.0) -> bool:

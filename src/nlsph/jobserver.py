@@ -37,6 +37,7 @@ Disable with ``NLSPH_JOBSERVER=0`` (environment) for a run.
 
 from __future__ import annotations
 
+import gc
 import hashlib
 import os
 import select
@@ -142,6 +143,60 @@ def _preload() -> None:
         xarray.backends.list_engines()
     except ImportError:
         pass
+    _warm_up()
+
+
+def _warm_up() -> None:
+    """Do once, before any fork, the one-time set-up that the libraries otherwise do
+    in every job on first use (third-party code only, on throw-away data).
+
+    * numba: the first compiled (or cache-loaded) function of a process initializes
+      numba's typing and target contexts, about 0.25 s; a tiny uncached function does it
+      here.  Every job that calls numba code paid it (the chapter-2 schemes, the 2D
+      Dirichlet assembly, ...).
+    * matplotlib: the first figure of a process loads fonts and builds the mathtext
+      parser and layout machinery; a small figure saved to memory as PNG and PDF does it.
+
+    Measured over the quick configuration's 80 experiment and figure jobs, each run
+    twice in a fork of a preloaded process: the first run's excess over the second was
+    14.1 s in all without this, 4.2 s with it.  What a job computes is unchanged:
+    nothing of the job's own is compiled, cached or drawn here, and served outputs equal
+    a fresh process' byte for byte (tests/test_jobserver.py).  Together with
+    :func:`serve`'s ``gc.freeze`` it cut the quick run's wall time by a fifth
+    (workflow/notes/speed.md, section 13).
+    """
+    import io
+
+    try:
+        import numba
+        import numpy as np
+
+        @numba.njit
+        def _sum_sqrt(a):
+            s = 0.0
+            for i in range(a.shape[0]):
+                s += np.sqrt(a[i])
+            return s
+
+        _sum_sqrt(np.ones(3))
+    except ImportError:
+        pass
+    try:
+        import matplotlib.pyplot as plt
+        import numpy as np
+
+        fig, (ax, ax_map) = plt.subplots(1, 2, layout="constrained")
+        ax.loglog([1, 2], [1, 2], "o-", label=r"$\delta$")
+        ax.set_xlabel(r"$h/\delta$")
+        ax.set_title("warm-up")
+        ax.legend()
+        fig.colorbar(ax_map.imshow(np.ones((4, 4))), ax=ax_map)
+        fig.text(0.5, 0.0, "caption", wrap=True)
+        for fmt in ("png", "pdf"):
+            fig.savefig(io.BytesIO(), format=fmt, bbox_inches="tight")
+        plt.close(fig)
+    except ImportError:
+        pass
 
 
 def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> None:
@@ -153,7 +208,14 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
     """
     for v in THREAD_VARS:
         os.environ[v] = "1"
+    # What the server imports and warms up is never collected: in the permanent
+    # generation, those objects are not traversed by a job's garbage collector, which
+    # would otherwise touch (and so copy, after the fork) their pages in every child.
+    # Collections are off while importing, so that no freed holes are left in them.
+    gc.disable()
     _preload()
+    gc.freeze()
+    gc.enable()
     if wait and sys.stdin.readline().strip() != "serve":
         return
     with open(f"{path}.pid", "w") as fh:
