@@ -20,7 +20,7 @@ REPO = Path(__file__).resolve().parents[1]
 NOT_AT_PARSE = ("numba", "scipy", "xarray", "pandas", "matplotlib")
 
 # What common.smk imports and calls when the workflow is parsed, short of reconcile (which
-# dates files) and the captions' table summaries (which read the rate tables with pandas).
+# dates files) and the captions' table summaries (read with pandas, in `--report` runs only).
 PARSE = """
 import json, sys
 sys.path.insert(0, {src!r})

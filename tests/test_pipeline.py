@@ -297,6 +297,7 @@ def test_report_contains_every_figure_and_table(quick_run):
             for t in e.tables:
                 assert f"{t.name}.html" in html, t.name
     assert "Readings of the thesis" in html
+    assert "fitted series; expected order" in html      # captions carry the verdicts (common.smk: REPORT)
     assert {p: p.read_bytes() for p in quick_run.glob("results/stamps/**/*.json")} == stamps
 
 

@@ -102,9 +102,17 @@ def outputs(job):
     return outs
 
 
+# Only `snakemake --report` shows captions. Their verdicts read the rate tables with
+# pandas, 0.4 s of every parse, so other runs carry the thesis' caption alone: captions
+# are params, which are no rerun trigger (profiles/default), and no job reads them.
+REPORT = any(a == "--report" or a.startswith("--report=") for a in sys.argv)
+
+
 def caption(job):
-    """The caption: what the thesis claims, then the verdicts read from the rate tables."""
-    parts = [job.caption] + [table_summary(t) for t in job.caption_tables]
+    """The caption: what the thesis claims, then (in a report) the verdicts read from
+    the rate tables."""
+    tables = job.caption_tables if REPORT else []
+    parts = [job.caption] + [table_summary(t) for t in tables]
     return rst_text(" ".join(p for p in parts if p))
 
 
