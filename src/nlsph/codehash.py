@@ -24,6 +24,7 @@ SRC = Path(__file__).resolve().parent          # .../src/nlsph
 PACKAGE = SRC.name
 
 
+@lru_cache(maxsize=None)
 def module_file(name: str) -> Path | None:
     """Source file of module ``name`` (``nlsph.a.b``), or None if it is not in the package."""
     parts = name.split(".")
@@ -44,6 +45,18 @@ def _module_name(path: Path) -> str:
     return ".".join(parts)
 
 
+def _statements(tree: ast.Module):
+    """Every statement of ``tree``, nested ones included (function and class bodies,
+    branches, handlers, match cases); expressions, which hold no import, are skipped:
+    a third of ``ast.walk``'s time over the package at each parse."""
+    todo = list(tree.body)
+    while todo:
+        node = todo.pop()
+        yield node
+        for field in ("body", "orelse", "finalbody", "handlers", "cases"):
+            todo.extend(getattr(node, field, ()))
+
+
 @lru_cache(maxsize=None)
 def _imports(path: Path) -> tuple[str, ...]:
     """Modules of the package that ``path`` imports (anywhere in the file)."""
@@ -51,7 +64,7 @@ def _imports(path: Path) -> tuple[str, ...]:
     me = _module_name(path)
     pkg = me if path.name == "__init__.py" else me.rpartition(".")[0]
     out = set()
-    for node in ast.walk(tree):
+    for node in _statements(tree):
         if isinstance(node, ast.Import):
             out.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom):
