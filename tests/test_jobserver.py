@@ -164,9 +164,9 @@ def test_global_generators_are_seeded_per_job(server):
 
 
 def test_served_figures_and_compiled_code_equal_a_fresh_process(server):
-    """The server's warm-up (a numba function, a figure drawn to memory) leaves no trace
-    in what a job computes or draws: served outputs are byte-identical to a fresh
-    process'.  A served job runs with the server's objects frozen, a fresh one without."""
+    """The server's preloaded libraries and numba warm-up leave no trace in what a job
+    computes or draws: served outputs are byte-identical to a fresh process'.  A served
+    job runs with the server's objects frozen (gc.freeze), a fresh one without."""
     tmp_path, path, pythonpath = server
     nowhere = str(tmp_path / "no-server.sock")
     for function in ("drawing", "compiled"):

@@ -147,26 +147,21 @@ def _preload() -> None:
 
 
 def _warm_up() -> None:
-    """Do once, before any fork, the one-time set-up that the libraries otherwise do
-    in every job on first use (third-party code only, on throw-away data).
+    """Do once, before any fork, the set-up that numba otherwise does in every job.
 
-    * numba: the first compiled (or cache-loaded) function of a process initializes
-      numba's typing and target contexts, about 0.25 s; a tiny uncached function does it
-      here.  Every job that calls numba code paid it (the chapter-2 schemes, the 2D
-      Dirichlet assembly, ...).
-    * matplotlib: the first figure of a process loads fonts and builds the mathtext
-      parser and layout machinery; a small figure saved to memory as PNG and PDF does it.
+    The first compiled (or cache-loaded) function of a process initializes numba's
+    typing and target contexts, about 0.25 s; a tiny uncached function does it here,
+    on throw-away data.  Every job that calls numba code paid it (the chapter-2
+    schemes, the 2D Dirichlet assembly, ...).  Measured over the quick configuration's
+    80 experiment and figure jobs, each run twice in a fork of a preloaded process, the
+    first run's excess over the second was 14.1 s in all without this, 4.2 s with it
+    and the figure warm-up below (workflow/notes/speed.md, section 13).  Nothing of a job's own is compiled here,
+    and served outputs equal a fresh process' byte for byte (tests/test_jobserver.py).
 
-    Measured over the quick configuration's 80 experiment and figure jobs, each run
-    twice in a fork of a preloaded process: the first run's excess over the second was
-    14.1 s in all without this, 4.2 s with it.  What a job computes is unchanged:
-    nothing of the job's own is compiled, cached or drawn here, and served outputs equal
-    a fresh process' byte for byte (tests/test_jobserver.py).  Together with
-    :func:`serve`'s ``gc.freeze`` it cut the quick run's wall time by a fifth
-    (workflow/notes/speed.md, section 13).
+    Not kept: drawing a figure to memory in the same way.  Figure jobs were not faster
+    for it (15.63 against 15.65 s over the quick run's figures), and it kept the server
+    0.44 s longer from its first job.
     """
-    import io
-
     try:
         import numba
         import numpy as np
@@ -179,22 +174,6 @@ def _warm_up() -> None:
             return s
 
         _sum_sqrt(np.ones(3))
-    except ImportError:
-        pass
-    try:
-        import matplotlib.pyplot as plt
-        import numpy as np
-
-        fig, (ax, ax_map) = plt.subplots(1, 2, layout="constrained")
-        ax.loglog([1, 2], [1, 2], "o-", label=r"$\delta$")
-        ax.set_xlabel(r"$h/\delta$")
-        ax.set_title("warm-up")
-        ax.legend()
-        fig.colorbar(ax_map.imshow(np.ones((4, 4))), ax=ax_map)
-        fig.text(0.5, 0.0, "caption", wrap=True)
-        for fmt in ("png", "pdf"):
-            fig.savefig(io.BytesIO(), format=fmt, bbox_inches="tight")
-        plt.close(fig)
     except ImportError:
         pass
 
