@@ -57,6 +57,10 @@ def compiled(inputs, output):
         return s
     Path(output).write_text(repr(harmonic(10**6)))
 
+def hugepage(inputs, output):
+    from numpy._core.multiarray import _get_madvise_hugepage
+    Path(output).write_text(f"{_get_madvise_hugepage()} {os.environ.get('NUMPY_MADVISE_HUGEPAGE')}")
+
 def sleepy(inputs, output):
     Path(output + ".started").write_text(str(os.getpid()))
     time.sleep(60)
@@ -178,6 +182,16 @@ def test_served_figures_and_compiled_code_equal_a_fresh_process(server):
         a, _, b = name.partition(".")
         served, fresh = (tmp_path / f"{a}-{kind}{_}{b}" for kind in ("served", "fresh"))
         assert served.read_bytes() == fresh.read_bytes(), name
+
+
+def test_served_and_fresh_jobs_run_without_numpys_hugepage_advice(server):
+    """NumPy's madvise(MADV_HUGEPAGE) is off in a served job (the server imported NumPy
+    with it off) as in a fresh one run with the rules' environment (common.smk)."""
+    tmp_path, path, pythonpath = server
+    env = {jobclient.HUGEPAGE_VAR: jobclient.HUGEPAGE_DEFAULT}
+    assert run_job(tmp_path, path, pythonpath, "hugepage", "hp-served", **env).wait(30) == 0
+    assert run_job(tmp_path, str(tmp_path / "none.sock"), pythonpath, "hugepage", "hp-fresh", **env).wait(60) == 0
+    assert (tmp_path / "hp-served").read_text() == (tmp_path / "hp-fresh").read_text() == "False 0"
 
 
 def _gone(proc, timeout=30.0) -> bool:

@@ -92,6 +92,18 @@ def test_chapter_summaries_and_their_experiments_go_first(tmp_path):
     assert "rule summary:" in out and "rule manifest:" in out      # planned, at priority 0 (not printed)
 
 
+def test_every_job_command_sets_threads_and_numpys_hugepage_default(tmp_path):
+    # jobs use the threads their rule declares and, unless the environment says otherwise,
+    # NumPy without madvise hugepages (nlsph.jobclient): served or not, every job the same
+    out = snakemake("-n", "-p", "--forceall", "--configfile", REPO / "config/quick.yaml",
+                    "--directory", tmp_path).stdout
+    commands = [line for line in out.splitlines() if "-m nlsph.jobs" in line]
+    assert len(commands) > 100
+    for c in commands:
+        assert "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1" in c and "NUMBA_NUM_THREADS=1" in c
+        assert "NUMPY_MADVISE_HUGEPAGE=${NUMPY_MADVISE_HUGEPAGE:-0}" in c
+
+
 def test_size_guard_names_key_and_can_be_overridden(tmp_path):
     cfg = {"ch2": {"model2_fixed": {**load_config()["ch2"]["model2_fixed"], "N": [80, 1_000_000_000]}}}
     out = snakemake("-n", "--configfile", write(tmp_path, cfg), "--directory", tmp_path, check=False)

@@ -49,7 +49,7 @@ import time
 import traceback
 
 # the client half (the job's process: delegate, servable, the request format) is nlsph.jobclient
-from .jobclient import ENV, THREAD_VARS, decode_request
+from .jobclient import ENV, HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_VARS, decode_request
 
 #: third-party modules the server imports before it forks (never nlsph's own)
 PRELOAD = ("numpy", "scipy.sparse", "scipy.sparse.linalg", "scipy.linalg", "scipy.special",
@@ -187,6 +187,7 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
     """
     for v in THREAD_VARS:
         os.environ[v] = "1"
+    os.environ.setdefault(HUGEPAGE_VAR, HUGEPAGE_DEFAULT)    # as in every job's command (common.smk)
     # What the server imports and warms up is never collected: in the permanent
     # generation, those objects are not traversed by a job's garbage collector, which
     # would otherwise touch (and so copy, after the fork) their pages in every child.

@@ -8,6 +8,7 @@ from collections import defaultdict
 from nlsph.config import check_resources, load_config, validate_config
 from nlsph.freshness import reconcile
 from nlsph.io import remove_stale_tmp
+from nlsph.jobclient import HUGEPAGE_DEFAULT, HUGEPAGE_VAR
 from nlsph.registry import assign_stamps, chapters, plan
 from nlsph.reporting import rst_text, table_summary
 from nlsph.scheduling import limit_reevaluation_timers
@@ -45,8 +46,10 @@ THREAD_ENV = " ".join(
         "NUMBA_NUM_THREADS",
     )
 )
+# and NumPy's hugepage advice off unless the environment sets it (nlsph.jobclient)
+HUGEPAGE_ENV = f"{HUGEPAGE_VAR}=${{{{{HUGEPAGE_VAR}:-{HUGEPAGE_DEFAULT}}}}}"
 RUN = (
-    f"{THREAD_ENV} NUMBA_CACHE_DIR=.snakemake/numba-cache PYTHONPATH={REPO / 'src'} "
+    f"{THREAD_ENV} {HUGEPAGE_ENV} NUMBA_CACHE_DIR=.snakemake/numba-cache PYTHONPATH={REPO / 'src'} "
     f"{sys.executable} -m nlsph.jobs"
 )
 
