@@ -6,7 +6,7 @@ from scipy.integrate import quad
 from nlsph.ch4.dirichlet2d import geometry as geo
 from nlsph.ch4.dirichlet2d.experiments import PAPER_TABLE, run_table
 from nlsph.ch4.dirichlet2d.solver import Discretization
-from nlsph.ch4.dirichlet2d.weights import REGION_BALL_OMEGA, REGION_STRIP, base_weights, fit_weights, offsets
+from nlsph.ch4.dirichlet2d.weights import REGION_BALL, REGION_BALL_OMEGA, REGION_STRIP, base_weights, fit_weights, offsets
 
 DELTAS = [0.1, 0.05, 0.025, 0.0125]
 
@@ -222,3 +222,52 @@ def test_compiled_lens_and_strip_rules_equal_the_numpy_chord_rule_bit_for_bit(de
     z1, z2 = geo._to_grid(x, t, s)
     for a, b in zip((z1, z2, w, t - circle(s)), geo.strip_rule(x, delta)):
         assert np.array_equal(a, b)
+
+
+def _base_weights_numpy(region, X, Z, h, delta, q):
+    """Every midpoint of every cell tested (the definition of base_weights), vectorised."""
+    a = h / q
+    out = np.zeros((len(X), len(Z)))
+    for i, (x1, x2) in enumerate(X):
+        r = np.hypot(x1, x2)
+        n1, n2 = (x1 / r, x2 / r) if r > 0 else (1.0, 0.0)
+        c1, c2 = x1 + Z[:, 0], x2 + Z[:, 1]
+        p = (np.arange(q) + 0.5) * a
+        y1 = (c1 - 0.5 * h)[:, None, None] + p[None, :, None]
+        y2 = (c2 - 0.5 * h)[:, None, None] + p[None, None, :]
+        z1, z2 = y1 - x1, y2 - x2
+        if region == REGION_STRIP:
+            t, s = z1 * n1 + z2 * n2, -z1 * n2 + z2 * n1
+            with np.errstate(invalid="ignore"):
+                ok = (np.abs(s) < delta) & (t < np.sqrt(delta * delta - s * s))
+        else:
+            ok = z1 * z1 + z2 * z2 < delta * delta
+        if region != REGION_BALL:
+            ok &= y1 * y1 + y2 * y2 > 1.0
+            c0 = c1 * c1 + c2 * c2 <= 1.0 + 1e-12
+            ok[c0] = False
+        out[i] = ok.sum(axis=(1, 2)) * a * a
+    return out
+
+
+@pytest.mark.parametrize("region", [REGION_BALL, REGION_BALL_OMEGA, REGION_STRIP])
+@pytest.mark.parametrize("delta,ratio", [(0.4, 3), (0.1, 8), (0.05, 4.5)])
+def test_base_weights_count_every_midpoint(region, delta, ratio):
+    # the compiled kernel counts whole cells without testing their midpoints (when its
+    # extreme midpoints are well inside): the counts must be exactly the midpoints' own
+    h = delta / ratio
+    rng = np.random.default_rng(3)
+    th = rng.uniform(0, 2 * np.pi, 40)
+    r = 1.0 + rng.uniform(0, 1.2 * delta, 40)
+    r[:3] = 1.0 + np.array([0.0, 1e-13, delta])                     # on the circle and the layer's edge
+    X = np.stack([r * np.cos(th), r * np.sin(th)], 1)
+    if region == REGION_BALL:
+        X = np.vstack([np.zeros((1, 2)), X])
+    _, Z = offsets((1.6 if region == REGION_STRIP else 1.0) * delta + h, h)
+    for q in (6, 8):
+        got = base_weights(region, X, Z, h, delta, q)
+        ref = _base_weights_numpy(region, X, Z, h, delta, q)
+        assert np.array_equal(got, ref)
+        a = h / q
+        cells = got[got > 0]
+        assert 0.3 < (cells == q * q * a * a).mean() < 0.95            # many whole cells, and partial ones

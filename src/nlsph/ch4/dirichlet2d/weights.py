@@ -35,14 +35,82 @@ def _inside(region, y1, y2, x1, x2, n1, n2, delta):
     return t < np.sqrt(delta * delta - s * s)
 
 
+#: relative margin by which the extreme midpoints of a cell must lie inside a region
+#: for the whole cell to be counted without testing each midpoint (see _cell_inside)
+_MARGIN = 1e-9
+
+
+@nb.njit(cache=True)
+def _cell_inside(region, lo1, hi1, lo2, hi2, x1, x2, n1, n2, delta):
+    """True only if every midpoint in [lo1, hi1] x [lo2, hi2] (the cell's extreme
+    midpoints) is inside ``region``, by a relative margin far above rounding.
+
+    The ball and the strip part of each region are convex, so their midpoints are
+    inside when the four extreme ones are; the inside depth is a concave function, so
+    no midpoint is shallower than the shallowest of the four, and with the margin
+    ``_inside`` says True for each of them (the count is then exactly q*q).  The hole
+    (the closed unit disk) is excluded when the box's point nearest the origin lies
+    outside it, by the same margin.
+    """
+    if region != REGION_BALL:
+        c1 = min(max(0.0, lo1), hi1)
+        c2 = min(max(0.0, lo2), hi2)
+        if c1 * c1 + c2 * c2 <= 1.0 + _MARGIN:
+            return False
+    lim = delta * delta * (1.0 - _MARGIN)
+    for y1 in (lo1, hi1):
+        for y2 in (lo2, hi2):
+            z1, z2 = y1 - x1, y2 - x2
+            if region != REGION_STRIP:
+                if z1 * z1 + z2 * z2 >= lim:
+                    return False
+            else:
+                t = z1 * n1 + z2 * n2
+                s = -z1 * n2 + z2 * n1
+                if s * s >= lim or t >= np.sqrt(delta * delta - s * s) - _MARGIN * delta:
+                    return False
+    return True
+
+
+@nb.njit(cache=True)
+def _cell_outside(region, lo1, hi1, lo2, hi2, x1, x2, n1, n2, delta):
+    """True only if no midpoint in [lo1, hi1] x [lo2, hi2] is inside ``region``, by the
+    same margin: the box is in the hole, or beyond the ball (its nearest point to x at
+    distance >= delta), or beyond one of the strip's straight sides or its top t = delta."""
+    if region != REGION_BALL:
+        f1, f2 = max(abs(lo1), abs(hi1)), max(abs(lo2), abs(hi2))
+        if f1 * f1 + f2 * f2 < 1.0 - _MARGIN:
+            return True
+    if region != REGION_STRIP:
+        c1 = min(max(x1, lo1), hi1) - x1
+        c2 = min(max(x2, lo2), hi2) - x2
+        return c1 * c1 + c2 * c2 >= delta * delta * (1.0 + _MARGIN)
+    lim = delta * (1.0 + _MARGIN)
+    above = below = beyond = True
+    for y1 in (lo1, hi1):
+        for y2 in (lo2, hi2):
+            z1, z2 = y1 - x1, y2 - x2
+            s = -z1 * n2 + z2 * n1
+            above &= s >= lim
+            below &= s <= -lim
+            beyond &= z1 * n1 + z2 * n2 >= lim
+    return above or below or beyond
+
+
 # Serial kernels (no parallel=True): every rule runs its jobs on one thread (issue 9),
 # and the parallel variants took 14 s instead of 6 s to compile in a fresh clone.
 @nb.njit(cache=True)
 def base_weights(region, X, Z, h, delta, q):
-    """Area of cell(x + z) ∩ region(x) for nodes X (m, 2) and offsets Z (k, 2), by q x q midpoints."""
+    """Area of cell(x + z) ∩ region(x) for nodes X (m, 2) and offsets Z (k, 2), by q x q midpoints.
+
+    A cell whose extreme midpoints lie well inside the region (``_cell_inside``) counts
+    all q*q midpoints without testing them, one well outside (``_cell_outside``) none:
+    the same counts, with the midpoints tested only in the cells the boundary crosses.
+    """
     m, k = X.shape[0], Z.shape[0]
     out = np.zeros((m, k))
     a = h / q
+    full = q * q * a * a
     for i in range(m):
         x1, x2 = X[i, 0], X[i, 1]
         r = np.sqrt(x1 * x1 + x2 * x2)
@@ -50,6 +118,13 @@ def base_weights(region, X, Z, h, delta, q):
         for j in range(k):
             c1, c2 = x1 + Z[j, 0], x2 + Z[j, 1]
             if region != REGION_BALL and c1 * c1 + c2 * c2 <= 1.0 + 1e-12:
+                continue
+            lo1, hi1 = c1 - 0.5 * h + 0.5 * a, c1 - 0.5 * h + (q - 0.5) * a
+            lo2, hi2 = c2 - 0.5 * h + 0.5 * a, c2 - 0.5 * h + (q - 0.5) * a
+            if _cell_inside(region, lo1, hi1, lo2, hi2, x1, x2, n1, n2, delta):
+                out[i, j] = full
+                continue
+            if _cell_outside(region, lo1, hi1, lo2, hi2, x1, x2, n1, n2, delta):
                 continue
             cnt = 0
             for p in range(q):
