@@ -25,6 +25,10 @@ What keeps this equivalent to a fresh process:
   random generators (``nlsph.jobs``), so a served job draws what a fresh one draws.  If the client dies (Snakemake cancels a job), the child is killed.
 * The socket is specific to the interpreter, ``PYTHONPATH`` and working directory
   (:func:`socket_path`), so another checkout or environment never reaches it.
+* What the server sets up before forking is third-party state only: its imports,
+  frozen (``gc.freeze``: a job's garbage collector never walks them, so their pages
+  stay shared), and numba's typing and target contexts (:func:`_warm_up`).  A test
+  checks that a served figure and a served numba result equal a fresh process'.
 * Any failure to reach the server makes the client run the job itself.
 
 Measured by the job's stamp (``timing``): ``startup_s`` then covers the client's
@@ -154,9 +158,10 @@ def _warm_up() -> None:
     on throw-away data.  Every job that calls numba code paid it (the chapter-2
     schemes, the 2D Dirichlet assembly, ...).  Measured over the quick configuration's
     80 experiment and figure jobs, each run twice in a fork of a preloaded process, the
-    first run's excess over the second was 14.1 s in all without this, 4.2 s with it
-    and the figure warm-up below (workflow/notes/speed.md, section 13).  Nothing of a job's own is compiled here,
-    and served outputs equal a fresh process' byte for byte (tests/test_jobserver.py).
+    first run's excess over the second was 14.1 s in all without this and
+    :func:`serve`'s ``gc.freeze``, 6.3 s with both (workflow/notes/speed.md, section
+    13).  Nothing of a job's own is compiled here, and served outputs equal a fresh
+    process' byte for byte (tests/test_jobserver.py).
 
     Not kept: drawing a figure to memory in the same way.  Figure jobs were not faster
     for it (15.63 against 15.65 s over the quick run's figures), and it kept the server
