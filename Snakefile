@@ -15,12 +15,16 @@ REPO = Path(workflow.basedir)
 sys.path.insert(0, str(REPO / "src"))
 
 
+# `snakemake --report`: runs nothing; only it reads the captions' verdicts (common.smk)
+REPORT = any(a == "--report" or a.startswith("--report=") for a in sys.argv)
+
 # The job server (below) imports its libraries while the workflow is parsed; it is put
 # to work only if the run turns out to be local (onstart), and exits otherwise.
 if (
     workflow.is_main_process
     and os.environ.get("NLSPH_JOBSERVER") != "0"
-    and not {"-n", "--dry-run", "--dryrun", "--lint", "--report"} & set(sys.argv)
+    and not REPORT
+    and not {"-n", "--dry-run", "--dryrun", "--lint"} & set(sys.argv)
 ):
     from nlsph import jobserver
 

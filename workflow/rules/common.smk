@@ -8,7 +8,7 @@ from collections import defaultdict
 from nlsph.config import check_resources, load_config, validate_config
 from nlsph.freshness import reconcile
 from nlsph.io import remove_stale_tmp
-from nlsph.jobclient import HUGEPAGE_DEFAULT, HUGEPAGE_VAR
+from nlsph.jobclient import HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_VARS
 from nlsph.registry import assign_stamps, chapters, plan
 from nlsph.reporting import rst_text, table_summary
 from nlsph.scheduling import limit_reevaluation_timers
@@ -37,15 +37,7 @@ if workflow.is_main_process:
     FRESHNESS = reconcile(JOBS)
 
 # jobs use the threads their rule declares, no more (BLAS, numba)
-THREAD_ENV = " ".join(
-    f"{v}={{threads}}"
-    for v in (
-        "OMP_NUM_THREADS",
-        "OPENBLAS_NUM_THREADS",
-        "MKL_NUM_THREADS",
-        "NUMBA_NUM_THREADS",
-    )
-)
+THREAD_ENV = " ".join(f"{v}={{threads}}" for v in THREAD_VARS)
 # and NumPy's hugepage advice off unless the environment sets it (nlsph.jobclient)
 HUGEPAGE_ENV = f"{HUGEPAGE_VAR}=${{{{{HUGEPAGE_VAR}:-{HUGEPAGE_DEFAULT}}}}}"
 RUN = (
@@ -105,10 +97,10 @@ def outputs(job):
     return outs
 
 
-# Only `snakemake --report` shows captions. Their verdicts read the rate tables with
-# pandas, 0.4 s of every parse, so other runs carry the thesis' caption alone: captions
-# are params, which are no rerun trigger (profiles/default), and no job reads them.
-REPORT = any(a == "--report" or a.startswith("--report=") for a in sys.argv)
+# Only `snakemake --report` (REPORT, Snakefile) shows captions. Their verdicts read the
+# rate tables with pandas, 0.4 s of every parse, so other runs carry the thesis' caption
+# alone: captions are params, which are no rerun trigger (profiles/default), and no job
+# reads them.
 
 
 def caption(job):
@@ -124,13 +116,15 @@ def caption(job):
 # symbol benchmark ran alone at the end of the run, one core idle: a chapter's summary
 # and the experiments it reads go first.
 FIRST = {
-    p for j in JOBS if j.role == "summary" and j.block != "global" for p in j.inputs
+    p
+    for j in JOBS
+    if j.role == "summary" and j.block != "global"
+    for p in (*j.inputs, *j.outputs.values())
 }
 
 
 def priority(job):
-    first = job.role == "summary" and job.block != "global"
-    return 1 if first or FIRST.intersection(job.outputs.values()) else 0
+    return 1 if FIRST.intersection(job.outputs.values()) else 0
 
 
 RULES = defaultdict(list)
