@@ -188,6 +188,28 @@ def test_results_do_not_depend_on_numba_cache_state(tmp_path):
     assert run() == fresh             # everything loaded from the cache
 
 
+_ONE_MODEL_PROBE = """
+import sys
+from nlsph.ch2 import runs, schemes
+runs._warmup(sys.argv[1])
+print(len(schemes._model1_update.signatures), len(schemes._model2_update.signatures))
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("model,compiled", [("I", "1 0"), ("II", "0 1")])
+def test_a_job_compiles_only_its_models_kernels(tmp_path, model, compiled):
+    # With an empty numba cache, warming up one model compiles that model's update and
+    # not the other's (they were both compiled when simulate took the model at run time,
+    # 12.6 s in each of the first two jobs of a run).
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"),
+               PYTHONPATH=os.pathsep.join([str(Path(__file__).parents[1] / "src"),
+                                           os.environ.get("PYTHONPATH", "")]))
+    out = subprocess.run([sys.executable, "-c", _ONE_MODEL_PROBE, model], env=env, check=True,
+                         capture_output=True, text=True).stdout
+    assert out.split() == compiled.split()
+
+
 @pytest.mark.parametrize("scheme", [1, 2])
 @pytest.mark.parametrize("R", [0.05, 0.4, 1.5])
 def test_model2_update_reads_only_what_the_windows_reach(scheme, R):

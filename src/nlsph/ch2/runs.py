@@ -114,6 +114,7 @@ def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_
     finite error of the last kept iterate, against the exact solution at its time."""
     from .schemes import simulate
 
+    _warmup(model)
     kernel = get_kernel(kernel_name)
     coef = source_coefficients(model, kernel_name, scheme, float(R), local)
     h = 2.0 * math.pi / N
@@ -130,13 +131,16 @@ def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_
             "unstable_step": unstable}
 
 
-def _warmup():
+@lru_cache(maxsize=None)
+def _warmup(model: str) -> None:
+    """Compile (or load from numba's cache) the entry point of one model, once per
+    process, before a run of it is timed: only that model's, so that a job with an
+    empty cache compiles only the kernels it runs."""
     from .schemes import simulate
 
-    # compile (or load from cache) before timing
-    for model, code in ((1, 0), (2, 2)):
-        simulate(np.linspace(0, 6, 8), np.zeros(8), 1, 0.01, model, 1, 0.5, code, 1.0,
-                 np.zeros((2, 3, 3), complex), sources.FIELDS, BLOWUP, np.zeros(2))
+    m = 1 if model == "I" else 2
+    simulate(np.linspace(0, 6, 8), np.zeros(8), 1, 0.01, m, 1, 0.5, 0 if m == 1 else 2, 1.0,
+             np.zeros((2, 3, 3), complex), sources.FIELDS, BLOWUP, np.zeros(2))
 
 
 def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:
@@ -196,7 +200,6 @@ def run(cfg: dict, inputs=()) -> xr.Dataset:
     ``error(model, path, scheme, N)``, with h, delta, dt and run times."""
     import xarray as xr
 
-    _warmup()
     ds = _model_dataset(cfg, cfg["model"], cfg["kernel"])
     eqs = [EQUATIONS[(cfg["model"], int(s))] for s in cfg["schemes"]]
     reference = "nonlocal solution (nonlocal source)" if "delta" in cfg else \

@@ -613,9 +613,8 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     return count
 
 
-@numba.njit(cache=True, error_model="numpy")    # no ZeroDivisionError branch: loops vectorise
 def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
-             bound=1e300, history=np.empty(0)):
+             bound=1e300, history=None):
     """Run n_steps of forward Euler from U^0 = u0 at x0.
 
     Returns ``(x, U, interactions, unstable_step, steps_done)``: U = U^{steps_done}
@@ -628,7 +627,35 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
 
     model: 1 or 2; scheme: 1 or 2 of that model's subsection; coef: source
     coefficients, shape (2, 2K+1, 3), side 0 for c_hat > 0 and side 1 otherwise
-    (Model II and local sources use side 0 only); fields = (c0, c2, b1)."""
+    (Model II and local sources use side 0 only); fields = (c0, c2, b1).
+
+    Each model has its own compiled entry point (``_simulate_model1``, ``_simulate_model2``),
+    so that a job compiles only the kernels of its model: with one entry point taking
+    ``model`` at run time, every chapter-2 job with an empty numba cache compiled both
+    models' kernels (12.6 s), and the first two jobs of a run, one per model, compiled
+    the same code side by side.  Every argument is passed on, so each entry point has
+    one signature per argument types (an omitted default would be a second one)."""
+    if model not in (1, 2):
+        raise ValueError(f"model={model!r}: must be 1 or 2")
+    run = _simulate_model1 if model == 1 else _simulate_model2
+    return run(x0, u0, n_steps, dt, scheme, R, code, mu, coef, fields, bound,
+               np.empty(0) if history is None else history)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _simulate_model1(x0, u0, n_steps, dt, scheme, R, code, mu, coef, fields, bound, history):
+    return _simulate(x0, u0, n_steps, dt, 1, scheme, R, code, mu, coef, fields, bound, history)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _simulate_model2(x0, u0, n_steps, dt, scheme, R, code, mu, coef, fields, bound, history):
+    return _simulate(x0, u0, n_steps, dt, 2, scheme, R, code, mu, coef, fields, bound, history)
+
+
+# inlined into the two entry points above with model a constant: numba prunes the other
+# model's branches before typing them, so their kernels are not compiled
+@numba.njit(cache=True, inline="always", error_model="numpy")    # no ZeroDivisionError branch: loops vectorise
+def _simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields, bound, history):
     c0, c2, b1 = fields[0], fields[1], fields[2]
     n = x0.size
     s0 = np.sin(0.5 * x0)

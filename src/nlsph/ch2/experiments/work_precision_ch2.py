@@ -20,7 +20,7 @@ from nlsph.workprecision import dataset
 from .. import sources
 from ..kernels import get_kernel
 from ..labels import EQUATIONS, PATHS
-from ..runs import _warmup, n_steps, simulate_run, source_coefficients
+from ..runs import n_steps, simulate_run, source_coefficients
 from ..runs import check as _check_run
 
 KERNEL = {"I": "singular", "II": "bspline"}
@@ -57,7 +57,6 @@ def run(cfg: dict):
     # imported here, before any timing, not at the parse: it uses the compiled cutoff (numba)
     from ..baseline import simulate_numpy
 
-    _warmup()
     T, reps = cfg.get("T", 1.0), int(cfg.get("repeats", 3))
     rows = []
     for model in cfg["models"]:
