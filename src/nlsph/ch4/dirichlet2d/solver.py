@@ -43,6 +43,24 @@ from .weights import (REGION_BALL, REGION_BALL_OMEGA, REGION_STRIP, base_weights
 
 BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), notes item 21
 L_BOX = 4.0
+_WARM = False
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) every kernel of the assembly and the operator,
+    once per process, under the 2D compile lock (``nlsph.compilelock``): one small
+    proposed operator reaches all of them with the argument types of every method and
+    grid (the Morris lens rule is the strip rule's kernel; tests/test_compilelock.py).
+    Warm, it costs 4 ms beyond loading the cache."""
+    global _WARM
+    if _WARM:
+        return
+    _WARM = True                          # before the operators below, which call warm_up()
+    from ...compilelock import compile_lock
+
+    with compile_lock("ch4-2d"):
+        D = Discretization("proposed", 0.4, 20)
+        D.matvec(np.ones(D.idx.size))
 
 
 def grid(N, box=L_BOX):
@@ -89,6 +107,7 @@ class Discretization:
     def __post_init__(self):
         if self.method not in METHODS:
             raise ValueError(f"method must be one of {METHODS}, got {self.method!r}")
+        warm_up()
         t0 = time.perf_counter()
         self._stats = {"matvec_s": 0.0, "matvecs": 0, "precond_apply_s": 0.0}
         d, N = self.delta, self.N
