@@ -41,8 +41,10 @@ lint: $(STAMP)  ## ruff, snakefmt --check and snakemake --lint
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 	$(BIN)/python workflow/scripts/lint.py
 
-benchmark: $(STAMP)  ## wall time of whole runs (DAG, quick; empty and warm numba cache) and chapters (results/benchmarks/wall_time.csv, ~10 min)
-	$(BIN)/python workflow/scripts/benchmark.py
+# REPEATS rounds of every run (median and range reported); `make benchmark REPEATS=1` for a look
+REPEATS ?= 3
+benchmark: $(STAMP)  ## wall time of whole runs (DAG, quick; empty and warm numba cache) and chapters, REPEATS=3 rounds (results/benchmarks/wall_time.csv, ~20 min)
+	$(BIN)/python workflow/scripts/benchmark.py --repeats $(REPEATS)
 	$(BIN)/python -m nlsph.ch4.dirichlet1d.benchmark
 
 # `make review`: the quick config against the archive, on the levels both have;

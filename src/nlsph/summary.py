@@ -301,19 +301,28 @@ def render_block(name: str, results) -> str:
 
 def _pipeline_wall_time_block(results: Path) -> str:
     """Whole runs timed from the outside by ``make benchmark`` (benchmarks/wall_time.csv),
-    each against the target it has, if any."""
+    each against the target it has, if any: the median of the repeats decides "met", and
+    how many of the runs met it is said beside it."""
     path = results / "benchmarks" / "wall_time.csv"
     if not path.exists():
         return "(not measured: run `make benchmark`)\n"
-    df = pd.read_csv(path, keep_default_na=False)
-    lines = ["| run | config | numba cache | wall time (s) | job time (s) | jobs | target | commit |",
-             "|---|---|---|---|---|---|---|---|"]
+    df = pd.read_csv(path, keep_default_na=False, dtype={"wall_times_s": str})
+    lines = ["| run | config | numba cache | wall time (s), median | range (s) | job time (s) | jobs "
+             "| target | commit |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in df.itertuples(index=False):
-        target = "" if r.target_s == "" else (
-            f"≤ {float(r.target_s):g} s: {'met' if float(r.wall_time_s) <= float(r.target_s) else 'not met'}")
+        times = [float(t) for t in str(getattr(r, "wall_times_s", r.wall_time_s)).split()]
+        span = f"{min(times):.1f}–{max(times):.1f} ({len(times)} runs)" if len(times) > 1 else "(1 run)"
+        target = ""
+        if r.target_s != "":
+            t = float(r.target_s)
+            met = sum(x <= t for x in times)
+            target = f"≤ {t:g} s: {'met' if float(r.wall_time_s) <= t else 'not met'}"
+            if len(times) > 1:
+                target += f" ({met} of {len(times)} runs)"
         commit = f"{r.commit}{' (dirty)' if str(r.dirty) == 'True' else ''}"
         lines.append(f"| {r.run} | `{r.config}` {r.targets} | {r.numba_cache} | {float(r.wall_time_s):.1f} "
-                     f"| {float(r.job_time_s):.1f} | {r.jobs} | {target} | {commit} |")
+                     f"| {span} | {float(r.job_time_s):.1f} | {r.jobs} | {target} | {commit} |")
     return "\n".join(lines) + "\n"
 
 

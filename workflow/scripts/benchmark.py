@@ -1,7 +1,8 @@
 """Wall time of whole pipeline runs and of each chapter, each measured from the outside.
 
-Usage: .venv/bin/python workflow/scripts/benchmark.py [run ...]   (default: every run;
-named runs replace their rows of wall_time.csv and keep the others')
+Usage: .venv/bin/python workflow/scripts/benchmark.py [--repeats N] [run ...]
+(default: every run, three times; named runs replace their rows of wall_time.csv and
+keep the others')
 
 Runs (all ``snakemake -j2``, in build/benchmark/, one after another):
 
@@ -12,15 +13,24 @@ Runs (all ``snakemake -j2``, in build/benchmark/, one after another):
 ``quick-cold``, ``quick-warm``   the same for config/quick.yaml;
 ``chapter-<block>``   one chapter's targets (``chapter_ch2`` ...), ``--forceall``, warm.
 
-Writes results/benchmarks/wall_time.csv: run, config, targets, numba cache, wall time,
-the sum of the jobs' own times from their stamps (start-up to output written) and CPU
-seconds, the number of jobs, the target the issue set (whole DAG <= 90 s, quick <= 30 s)
-and the commit. The README's "pipeline wall time" block is generated from it. The
-chapters' per-job ``benchmark:`` files stay in the run directories.
+The named runs are repeated N times, one round after another (so that the VM's drift
+falls on every run alike, not on one), and each row reports the median wall time, the
+fastest and slowest run and every run's time, and the median job time.  On the shared
+2-core VM this was built on one run of the same tree varied by up to 15 %, so a
+single run could both meet and miss a target.
+
+Writes results/benchmarks/wall_time.csv: run, config, targets, numba cache, median wall
+time and its range, the sum of the jobs' own times from their stamps (start-up to output
+written) and CPU seconds (medians), the number of jobs, the repeats, the target the
+issue set (whole DAG <= 90 s, quick <= 30 s) and the commit. The README's "pipeline
+wall time" block is generated from it. The chapters' per-job ``benchmark:`` files stay
+in the run directories (from the last round).
 """
+import argparse
 import csv
 import json
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -72,32 +82,59 @@ def run(name: str) -> dict:
     subprocess.run(cmd, check=True, cwd=REPO)
     wall = time.perf_counter() - t0
     jt, cpu, n = job_times(work / "results")
+    print(f"{name}: {wall:.1f} s wall, {jt:.1f} s of job time ({n} jobs)", flush=True)
+    return {"wall": wall, "job": jt, "cpu": cpu, "jobs": n, "warm": warm}
+
+
+def row(name: str, runs: list[dict]) -> dict:
+    """One CSV row from the repeats of one run: medians, the wall-time range and every time."""
+    config, targets, _sub, _fresh = RUNS[name]
+    walls = [r["wall"] for r in runs]
     kind = "quick" if config == QUICK else ("all" if targets == ["all"] else "chapter")
-    row = {"run": name, "config": config.relative_to(REPO).as_posix(), "targets": " ".join(targets),
-           "numba_cache": "warm" if warm else "empty", "wall_time_s": round(wall, 1),
-           "job_time_s": round(jt, 1), "job_cpu_s": round(cpu, 1), "jobs": n, "cores": 2,
-           "target_s": TARGET_S.get(kind, ""), "commit": _git("rev-parse", "--short", "HEAD"),
-           "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "src", "config",
+    return {"run": name, "config": config.relative_to(REPO).as_posix(), "targets": " ".join(targets),
+            "numba_cache": "warm" if runs[0]["warm"] else "empty",
+            "wall_time_s": round(statistics.median(walls), 1),
+            "wall_min_s": round(min(walls), 1), "wall_max_s": round(max(walls), 1),
+            "wall_times_s": " ".join(f"{w:.1f}" for w in walls),
+            "job_time_s": round(statistics.median(r["job"] for r in runs), 1),
+            "job_cpu_s": round(statistics.median(r["cpu"] for r in runs), 1),
+            "jobs": runs[-1]["jobs"], "repeats": len(runs), "cores": 2,
+            "target_s": TARGET_S.get(kind, ""), "commit": _git("rev-parse", "--short", "HEAD"),
+            "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "src", "config",
                                "Snakefile", "workflow/rules", "workflow/scripts"))}
-    print(f"{name}: {wall:.1f} s wall, {jt:.1f} s of job time ({n} jobs)")
-    return row
 
 
-def main(names):
-    names = names or list(RUNS)
+def main(argv):
+    ap = argparse.ArgumentParser(description="wall time of whole pipeline runs (make benchmark)")
+    ap.add_argument("--repeats", type=int, default=3, help="rounds of the named runs (default 3)")
+    ap.add_argument("runs", nargs="*", help=f"runs to time (default: all of {list(RUNS)})")
+    args = ap.parse_args(argv)
+    names = args.runs or list(RUNS)
     unknown = sorted(set(names) - set(RUNS))
     if unknown:
         raise SystemExit(f"unknown run(s) {unknown}; known: {list(RUNS)}")
-    new = {n: run(n) for n in names}
+    if args.repeats < 1:
+        raise SystemExit(f"--repeats must be at least 1, got {args.repeats}")
+    timed = {n: [] for n in names}
+    for _ in range(args.repeats):
+        for n in names:
+            timed[n].append(run(n))
+    new = {n: row(n, timed[n]) for n in names}
     out = REPO / "results" / "benchmarks" / "wall_time.csv"
     out.parent.mkdir(parents=True, exist_ok=True)
     old = {}
     if out.exists():                    # rerunning some runs keeps the others' rows
         with out.open(newline="") as fh:
             old = {r["run"]: r for r in csv.DictReader(fh)}
-    rows = [new.get(n) or old[n] for n in RUNS if n in new or n in old]
+    fields = list(next(iter(new.values())))
+    # rows kept from an older file without the repeat columns: one run each
+    for r in old.values():
+        if "repeats" not in r:
+            r.update(wall_min_s=r["wall_time_s"], wall_max_s=r["wall_time_s"],
+                     wall_times_s=r["wall_time_s"], repeats=1)
+    rows = [new.get(n) or {k: old[n].get(k, "") for k in fields} for n in RUNS if n in new or n in old]
     with out.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(next(iter(new.values()))))
+        w = csv.DictWriter(fh, fieldnames=fields)
         w.writeheader()
         w.writerows(rows)
     print(f"wrote {out.relative_to(REPO)}")
