@@ -86,3 +86,37 @@ def test_the_2d_warm_up_compiles_every_signature_the_solves_use():
                          capture_output=True, text=True).stdout.split()
     assert out[0] == "True"
     assert int(out[1]) >= 6               # the dispatchers the warm-up reached
+
+
+def test_simulate_compiles_each_model_under_its_lock_once_and_runs_outside_it(monkeypatch):
+    import contextlib
+
+    import numpy as np
+
+    from nlsph import compilelock
+    from nlsph.ch2 import schemes, sources
+
+    taken = []
+
+    @contextlib.contextmanager
+    def recording(name):
+        taken.append(name)
+        yield
+
+    monkeypatch.setattr(compilelock, "compile_lock", recording)
+    monkeypatch.setattr(schemes, "_COMPILED", set())
+    x0 = np.linspace(0, 6, 8)
+    args = (np.zeros(8), 1, 0.01)
+    tail = (1, 0.5, 0, 1.0, np.zeros((2, 3, 3), complex), sources.FIELDS)
+    before = set(schemes._simulate_model1.signatures)
+    schemes.simulate(x0, *args, 1, *tail)
+    schemes.simulate(x0, *args, 1, *tail, 2.0, np.zeros(2))
+    schemes.simulate(x0, *args, 2, *tail)
+    assert taken == ["ch2-model1", "ch2-model2"]      # once per model
+    # the locked compile had the call's own signature: the calls added no other
+    call = (x0, *args, *tail, 1e300, np.empty(0))            # the entry point: no model
+    expected = tuple(numba.typeof(a) for a in call)
+    assert expected in schemes._simulate_model1.signatures
+    assert set(schemes._simulate_model1.signatures) - before <= {expected}
+    with pytest.raises(ValueError, match="model=3"):
+        schemes.simulate(x0, *args, 3, *tail)

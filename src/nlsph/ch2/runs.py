@@ -135,15 +135,13 @@ def simulate_run(model: str, kernel_name: str, scheme: int, N: int, R: float, c_
 def _warmup(model: str) -> None:
     """Compile (or load from numba's cache) the entry point of one model, once per
     process, before a run of it is timed: only that model's, so that a job with an
-    empty cache compiles only the kernels it runs, and under the model's compile lock,
-    so that a job does not compile what another is compiling (``nlsph.compilelock``)."""
-    from ..compilelock import compile_lock
+    empty cache compiles only the kernels it runs (under the model's compile lock, see
+    ``schemes.simulate``)."""
     from .schemes import simulate
 
     m = 1 if model == "I" else 2
-    with compile_lock(f"ch2-model{m}"):
-        simulate(np.linspace(0, 6, 8), np.zeros(8), 1, 0.01, m, 1, 0.5, 0 if m == 1 else 2, 1.0,
-                 np.zeros((2, 3, 3), complex), sources.FIELDS, BLOWUP, np.zeros(2))
+    simulate(np.linspace(0, 6, 8), np.zeros(8), 1, 0.01, m, 1, 0.5, 0 if m == 1 else 2, 1.0,
+             np.zeros((2, 3, 3), complex), sources.FIELDS, BLOWUP, np.zeros(2))
 
 
 def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:

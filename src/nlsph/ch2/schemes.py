@@ -634,12 +634,25 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
     ``model`` at run time, every chapter-2 job with an empty numba cache compiled both
     models' kernels (12.6 s), and the first two jobs of a run, one per model, compiled
     the same code side by side.  Every argument is passed on, so each entry point has
-    one signature per argument types (an omitted default would be a second one)."""
+    one signature per argument types (an omitted default would be a second one).  The
+    first call of a model in a process compiles its signature (or loads it from the
+    cache) under the model's compile lock (``nlsph.compilelock``), so that a job does
+    not compile what another job is compiling; the run itself is outside the lock."""
     if model not in (1, 2):
         raise ValueError(f"model={model!r}: must be 1 or 2")
     run = _simulate_model1 if model == 1 else _simulate_model2
-    return run(x0, u0, n_steps, dt, scheme, R, code, mu, coef, fields, bound,
-               np.empty(0) if history is None else history)
+    args = (x0, u0, n_steps, dt, scheme, R, code, mu, coef, fields, bound,
+            np.empty(0) if history is None else history)
+    if model not in _COMPILED:
+        from ..compilelock import compile_lock
+
+        with compile_lock(f"ch2-model{model}"):
+            run.compile(tuple(numba.typeof(a) for a in args))
+        _COMPILED.add(model)
+    return run(*args)
+
+
+_COMPILED = set()       # the models whose entry point this process has compiled or loaded
 
 
 @numba.njit(cache=True, error_model="numpy")
