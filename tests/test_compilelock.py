@@ -64,7 +64,7 @@ def test_without_a_writable_cache_directory_the_body_runs_unlocked(tmp_path, mon
 
 
 _SIGNATURES = """
-import numba, numpy as np, yaml
+import numba
 from nlsph.ch4.dirichlet2d import experiments, geometry, solver, weights
 def counts():
     return {f"{m.__name__}.{n}": len(d.signatures) for m in (solver, geometry, weights)
@@ -104,7 +104,7 @@ def test_simulate_compiles_each_model_under_its_lock_once_and_runs_outside_it(mo
         yield
 
     monkeypatch.setattr(compilelock, "compile_lock", recording)
-    monkeypatch.setattr(schemes, "_COMPILED", set())
+    monkeypatch.setattr(compilelock, "_WARMED", set())
     x0 = np.linspace(0, 6, 8)
     args = (np.zeros(8), 1, 0.01)
     tail = (1, 0.5, 0, 1.0, np.zeros((2, 3, 3), complex), sources.FIELDS)

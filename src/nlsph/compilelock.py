@@ -13,7 +13,8 @@ released at once.
 The lock is an ``flock`` on ``<name>.lock`` in numba's cache directory (the package's
 ``__pycache__`` when ``NUMBA_CACHE_DIR`` is not set).  Where the file cannot be created
 or the filesystem has no locks, the warm-up runs unlocked, as before: the lock only
-saves time, the compiled code is the same either way.
+saves time, the compiled code is the same either way.  ``warm_once`` runs a group's
+warm-up under its lock once per process.
 """
 
 from __future__ import annotations
@@ -22,6 +23,8 @@ import contextlib
 import fcntl
 import os
 from pathlib import Path
+
+_WARMED: set[str] = set()      # the kernel groups this process has warmed up
 
 
 def lock_path(name: str) -> Path:
@@ -52,3 +55,17 @@ def compile_lock(name: str):
     finally:
         if fd is not None:
             os.close(fd)                   # releases the lock
+
+
+def warm_once(name: str, warm_up) -> None:
+    """Call ``warm_up()`` under the lock of kernel group ``name``, once per process.
+
+    The group counts as warmed from the start of the call, so a warm-up that reaches
+    its own caller again (the 2D one builds a ``Discretization``) does not recurse; a
+    warm-up that fails is not retried (what it did not compile, the job compiles
+    unlocked on first use)."""
+    if name in _WARMED:
+        return
+    _WARMED.add(name)
+    with compile_lock(name):
+        warm_up()

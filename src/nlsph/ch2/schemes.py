@@ -643,16 +643,10 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
     run = _simulate_model1 if model == 1 else _simulate_model2
     args = (x0, u0, n_steps, dt, scheme, R, code, mu, coef, fields, bound,
             np.empty(0) if history is None else history)
-    if model not in _COMPILED:
-        from ..compilelock import compile_lock
+    from ..compilelock import warm_once
 
-        with compile_lock(f"ch2-model{model}"):
-            run.compile(tuple(numba.typeof(a) for a in args))
-        _COMPILED.add(model)
+    warm_once(f"ch2-model{model}", lambda: run.compile(tuple(numba.typeof(a) for a in args)))
     return run(*args)
-
-
-_COMPILED = set()       # the models whose entry point this process has compiled or loaded
 
 
 @numba.njit(cache=True, error_model="numpy")

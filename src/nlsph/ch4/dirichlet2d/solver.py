@@ -43,24 +43,21 @@ from .weights import (REGION_BALL, REGION_BALL_OMEGA, REGION_STRIP, base_weights
 
 BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), notes item 21
 L_BOX = 4.0
-_WARM = False
 
 
 def warm_up() -> None:
     """Compile (or load from numba's cache) every kernel of the assembly and the operator,
-    once per process, under the 2D compile lock (``nlsph.compilelock``): one small
-    proposed operator reaches all of them with the argument types of every method and
-    grid (the Morris lens rule is the strip rule's kernel; tests/test_compilelock.py).
+    once per process, under the 2D compile lock (``nlsph.compilelock.warm_once``): one
+    small proposed operator reaches all of them with the argument types of every method
+    and grid (the Morris lens rule is the strip rule's kernel; tests/test_compilelock.py).
     Warm, it costs 4 ms beyond loading the cache."""
-    global _WARM
-    if _WARM:
-        return
-    _WARM = True                          # before the operators below, which call warm_up()
-    from ...compilelock import compile_lock
+    from ...compilelock import warm_once
 
-    with compile_lock("ch4-2d"):
+    def small_operator():
         D = Discretization("proposed", 0.4, 20)
         D.matvec(np.ones(D.idx.size))
+
+    warm_once("ch4-2d", small_operator)
 
 
 def grid(N, box=L_BOX):
