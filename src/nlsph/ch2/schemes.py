@@ -141,6 +141,29 @@ def atan2(y, x):
     return r
 
 
+@numba.njit(cache=True, inline="always")
+def _absmax(a):
+    """np.max(np.abs(a)) (NaN if any entry is NaN) as a loop: numba's np.max is an
+    nditer reduction that costs about 0.4 s of each model's cold compile."""
+    m = abs(a[0])
+    for j in range(a.size):
+        v = abs(a[j])
+        if math.isnan(v):
+            return v
+        if v > m:
+            m = v
+    return m
+
+
+@numba.njit(cache=True, inline="always")
+def _all_finite(a):
+    """np.all(np.isfinite(a)) as a loop (cheaper to compile)."""
+    for j in range(a.size):
+        if not math.isfinite(a[j]):
+            return False
+    return True
+
+
 @numba.njit(cache=True, error_model="numpy")
 def positions(s0, c0, t, x, b1=1.0):
     """Exact trajectories of dx/dt = b1 sin x: x(t) = 2 atan2(sin(x0/2) e^{b1 t}, cos(x0/2)) (notes 1)."""
@@ -556,12 +579,14 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     count = 0
     lo, hi = n, n
     valid_lo, valid_hi = n, 2 * n - 1              # the entries the windows reach
+    kmax = 0
     for j in range(n):
         m = n + j
         lo, hi = _window(xe, m, n, xe[m], R, lo, hi)
         Kr[j] = max(hi - m, 1)
         Kl[j] = max(m - lo, 1)
         bk[j // M2_BLOCK] = max(bk[j // M2_BLOCK], max(Kr[j], Kl[j]))
+        kmax = max(kmax, bk[j // M2_BLOCK])        # bk.max(), without numba's np.max
         valid_lo = min(valid_lo, m - Kl[j])
         valid_hi = max(valid_hi, m + Kr[j])
         count += Kr[j] + Kl[j]
@@ -575,7 +600,7 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     D = np.zeros(n)
     Nn = np.zeros(n)
     with_b = scheme == 2
-    for r in range(1, bk.max() + 1, 2):
+    for r in range(1, kmax + 1, 2):
         b = 0
         while b < nb:                               # each run of blocks that reach rank r
             if bk[b] < r:
@@ -686,7 +711,7 @@ def _simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields, bou
     done = n_steps
     record = history.size > n_steps
     if record:
-        history[0] = np.max(np.abs(u))
+        history[0] = _absmax(u)
     for step in range(n_steps):
         t = step * dt
         eb = math.exp(b1 * t)
@@ -744,13 +769,13 @@ def _simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields, bou
             blown |= not abs(un[j]) <= bound    # NaN fails every comparison
         if blown:
             unstable = step + 1
-            if np.all(np.isfinite(un)):         # U^k is finite: keep it
+            if _all_finite(un):                 # U^k is finite: keep it
                 u, un = un, u
                 done = step + 1
             else:                               # keep the last finite iterate U^{k-1}
                 done = step
             if record:
-                history[done] = np.max(np.abs(u))
+                history[done] = _absmax(u)
             break
         if record:
             umax = 0.0
