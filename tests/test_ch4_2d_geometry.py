@@ -271,3 +271,31 @@ def test_base_weights_count_every_midpoint(region, delta, ratio):
         a = h / q
         cells = got[got > 0]
         assert 0.3 < (cells == q * q * a * a).mean() < 0.95            # many whole cells, and partial ones
+
+
+def test_small_solve_agrees_with_lapack_and_refuses_singular_matrices():
+    """_fit's Gaussian elimination (in place of np.linalg.solve, for its compile time)
+    solves the moment systems to the accuracy of LAPACK's gesv, pivots, and refuses
+    what gesv refuses."""
+    from nlsph.ch4.dirichlet2d.weights import _solve_small
+
+    rng = np.random.default_rng(3)
+    eps = np.finfo(float).eps
+    for degree in (1, 2, 3):
+        ea, eb = np.array(geo.monomial_exponents(degree)).T
+        for _ in range(20):
+            z = rng.uniform(-1, 1, (60, 2))
+            V = z[:, :1] ** ea * z[:, 1:] ** eb
+            G = V.T @ (rng.uniform(0.1, 1, 60)[:, None] * V)      # a Gram matrix, as in _fit
+            b = rng.standard_normal(G.shape[0])
+            ref = np.linalg.solve(G, b)
+            x = _solve_small(G.copy(), b.copy())
+            n = G.shape[0]
+            assert np.linalg.norm(G @ x - b) <= 10 * n * eps * np.linalg.norm(G, 2) * np.linalg.norm(x)
+            assert np.linalg.norm(x - ref) <= 10 * n * eps * np.linalg.cond(G) * np.linalg.norm(ref)
+    perm = np.array([[0.0, 2.0], [3.0, 0.0]])                     # needs a row exchange
+    np.testing.assert_allclose(_solve_small(perm.copy(), np.array([4.0, 6.0])), [2.0, 2.0])
+    with pytest.raises(ValueError, match="singular"):
+        _solve_small(np.array([[1.0, 0.0], [2.0, 0.0]]), np.ones(2))
+    with pytest.raises(ValueError, match="non-finite"):
+        _solve_small(np.array([[1.0, np.nan], [0.0, 1.0]]), np.ones(2))

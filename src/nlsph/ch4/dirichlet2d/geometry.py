@@ -200,10 +200,11 @@ def _moments(z1, z2, w, delta, degree, ea, eb):
     m, q = z1.shape
     nm = ea.shape[0]
     out = np.zeros((m, nm))
+    p1 = np.empty(degree + 1)
+    p2 = np.empty(degree + 1)
+    # accumulated in out itself: a row assignment out[i] = acc would compile numba's
+    # shape-mismatch error formatting (about 2 s of this group's cold compile)
     for i in range(m):
-        p1 = np.empty(degree + 1)
-        p2 = np.empty(degree + 1)
-        acc = np.zeros(nm)
         for j in range(q):
             u1, u2 = z1[i, j] / delta, z2[i, j] / delta
             p1[0] = 1.0
@@ -212,8 +213,7 @@ def _moments(z1, z2, w, delta, degree, ea, eb):
                 p1[a] = p1[a - 1] * u1
                 p2[a] = p2[a - 1] * u2
             for a in range(nm):
-                acc[a] += w[i, j] * p1[ea[a]] * p2[eb[a]]
-        out[i] = acc
+                out[i, a] += w[i, j] * p1[ea[a]] * p2[eb[a]]
     return out
 
 

@@ -138,6 +138,44 @@ def base_weights(region, X, Z, h, delta, q):
 
 
 @nb.njit(cache=True)
+def _solve_small(G, rhs):
+    """G lam = rhs by Gaussian elimination with partial pivoting, as LAPACK's gesv does
+    (G and rhs are overwritten, lam is returned in rhs).
+
+    Here instead of np.linalg.solve: numba's binding of that, with its error
+    formatting, was 1.7 s of the 2D kernels' 6.6 s cold compile.  The weights agree
+    with gesv's to rounding (relative 1e-15, workflow/notes/speed.md section 15).
+    Like gesv, it refuses a non-finite or exactly singular matrix."""
+    n = rhs.shape[0]
+    for a in range(n):
+        for b in range(n):
+            if not np.isfinite(G[a, b]):
+                raise ValueError("_fit: the moment matrix has a non-finite entry")
+    for c in range(n):
+        p = c
+        for r in range(c + 1, n):
+            if abs(G[r, c]) > abs(G[p, c]):
+                p = r
+        if p != c:
+            for b in range(n):
+                G[c, b], G[p, b] = G[p, b], G[c, b]
+            rhs[c], rhs[p] = rhs[p], rhs[c]
+        if G[c, c] == 0.0:
+            raise ValueError("_fit: the moment matrix is singular")
+        for r in range(c + 1, n):
+            l = G[r, c] / G[c, c]
+            for b in range(c + 1, n):
+                G[r, b] -= l * G[c, b]
+            rhs[r] -= l * rhs[c]
+    for c in range(n - 1, -1, -1):
+        acc = rhs[c]
+        for b in range(c + 1, n):
+            acc -= G[c, b] * rhs[b]
+        rhs[c] = acc / G[c, c]
+    return rhs
+
+
+@nb.njit(cache=True)
 def _fit(W0, Z, M, ea, eb, delta):
     m, k = W0.shape
     nm = ea.shape[0]
@@ -164,7 +202,7 @@ def _fit(W0, Z, M, ea, eb, delta):
             for a in range(nm):
                 for b in range(nm):
                     G[a, b] += vw[a] * V[j, b]
-        lam = np.linalg.solve(G, rhs)
+        lam = _solve_small(G, rhs)
         for j in range(k):
             if w0[j] == 0.0:
                 continue
