@@ -308,8 +308,8 @@ def _pipeline_wall_time_block(results: Path) -> str:
         return "(not measured: run `make benchmark`)\n"
     df = pd.read_csv(path, keep_default_na=False, dtype={"wall_times_s": str})
     lines = ["| run | config | numba cache | wall time (s), median | range (s) | job time (s) | jobs "
-             "| target | machine reference (s) | commit |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| target | commit |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in df.itertuples(index=False):
         times = [float(t) for t in str(getattr(r, "wall_times_s", r.wall_time_s)).split()]
         span = f"{min(times):.1f}–{max(times):.1f} ({len(times)} runs)" if len(times) > 1 else "(1 run)"
@@ -321,10 +321,8 @@ def _pipeline_wall_time_block(results: Path) -> str:
             if len(times) > 1:
                 target += f" ({met} of {len(times)} runs)"
         commit = f"{r.commit}{' (dirty)' if str(r.dirty) == 'True' else ''}"
-        ref = getattr(r, "reference_s", "")         # rows from before the reference: blank
-        ref = f"{float(ref):.3f}" if ref != "" else ""
         lines.append(f"| {r.run} | `{r.config}` {r.targets} | {r.numba_cache} | {float(r.wall_time_s):.1f} "
-                     f"| {span} | {float(r.job_time_s):.1f} | {r.jobs} | {target} | {ref} | {commit} |")
+                     f"| {span} | {float(r.job_time_s):.1f} | {r.jobs} | {target} | {commit} |")
     return "\n".join(lines) + "\n"
 
 

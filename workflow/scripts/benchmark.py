@@ -19,13 +19,8 @@ fastest and slowest run and every run's time, and the median job time.  On the s
 2-core VM this was built on one run of the same tree varied by up to 15 %, so a
 single run could both meet and miss a target.
 
-Before each run it times a fixed single-threaded workload that uses none of the
-project's code (``machine_reference``: NumPy FFTs and a Python loop, best of three, about
-0.2 s): its median, ``reference_s``, tells a slow machine from slow code when rows taken
-at different times are compared (same code, one hour apart, ran 25-40 % slower here).
-
 Writes results/benchmarks/wall_time.csv: run, config, targets, numba cache, median wall
-time and its range, the machine reference, the sum of the jobs' own times from their stamps (start-up to output
+time and its range, the sum of the jobs' own times from their stamps (start-up to output
 written) and CPU seconds (medians), the number of jobs, the repeats, the target the
 issue set (whole DAG <= 90 s, quick <= 30 s) and the commit. The README's "pipeline
 wall time" block is generated from it. The chapters' per-job ``benchmark:`` files stay
@@ -66,25 +61,6 @@ def job_times(results: Path) -> tuple[float, float, int]:
     return wall, cpu, n
 
 
-def machine_reference() -> float:
-    """Seconds of a fixed single-threaded workload, best of three: 20 real FFT round trips of
-    2^18 points and a Python loop of 10^6 multiply-adds.  It measures the machine, not the
-    project (none of whose code it runs), at the time of a run."""
-    import numpy as np
-
-    a = np.random.default_rng(0).standard_normal(1 << 18)
-    best = float("inf")
-    for _ in range(3):
-        t0 = time.perf_counter()
-        for _ in range(20):
-            np.fft.irfft(np.fft.rfft(a))
-        s = 0
-        for i in range(1_000_000):
-            s += i * i
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
 def _git(*args) -> str:
     return subprocess.run(["git", *args], cwd=REPO, capture_output=True, text=True).stdout.strip()
 
@@ -102,14 +78,12 @@ def run(name: str) -> dict:
         shutil.rmtree(stamps)
     cmd = [str(SNAKEMAKE), "-s", str(REPO / "Snakefile"), "-j2", "-q", "--configfile", str(config),
            "--directory", str(work), *([] if fresh else ["--forceall"]), *targets]
-    ref = machine_reference()
     t0 = time.perf_counter()
     subprocess.run(cmd, check=True, cwd=REPO)
     wall = time.perf_counter() - t0
     jt, cpu, n = job_times(work / "results")
-    print(f"{name}: {wall:.1f} s wall, {jt:.1f} s of job time ({n} jobs), "
-          f"machine reference {ref:.3f} s", flush=True)
-    return {"wall": wall, "job": jt, "cpu": cpu, "jobs": n, "warm": warm, "reference": ref}
+    print(f"{name}: {wall:.1f} s wall, {jt:.1f} s of job time ({n} jobs)", flush=True)
+    return {"wall": wall, "job": jt, "cpu": cpu, "jobs": n, "warm": warm}
 
 
 def row(name: str, runs: list[dict]) -> dict:
@@ -125,7 +99,6 @@ def row(name: str, runs: list[dict]) -> dict:
             "job_time_s": round(statistics.median(r["job"] for r in runs), 1),
             "job_cpu_s": round(statistics.median(r["cpu"] for r in runs), 1),
             "jobs": runs[-1]["jobs"], "repeats": len(runs), "cores": 2,
-            "reference_s": round(statistics.median(r["reference"] for r in runs), 3),
             "target_s": TARGET_S.get(kind, ""), "commit": _git("rev-parse", "--short", "HEAD"),
             "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "src", "config",
                                "Snakefile", "workflow/rules", "workflow/scripts"))}
