@@ -202,8 +202,9 @@ def _moments(z1, z2, w, delta, degree, ea, eb):
     out = np.zeros((m, nm))
     p1 = np.empty(degree + 1)
     p2 = np.empty(degree + 1)
-    # accumulated in out itself: a row assignment out[i] = acc would compile numba's
-    # shape-mismatch error formatting (about 2 s of this group's cold compile)
+    # accumulated in out itself: a row assignment out[i] = acc compiles numba's
+    # shape-mismatch error message, string formatting that (with np.linalg.solve,
+    # which needs it too, see weights._solve_small) was half of this group's compile
     for i in range(m):
         for j in range(q):
             u1, u2 = z1[i, j] / delta, z2[i, j] / delta

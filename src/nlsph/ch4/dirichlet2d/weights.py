@@ -142,10 +142,11 @@ def _solve_small(G, rhs):
     """G lam = rhs by Gaussian elimination with partial pivoting, as LAPACK's gesv does
     (G and rhs are overwritten, lam is returned in rhs).
 
-    Here instead of np.linalg.solve: numba's binding of that, with its error
-    formatting, was 1.7 s of the 2D kernels' 6.6 s cold compile.  The weights agree
-    with gesv's to rounding (relative 1e-15, workflow/notes/speed.md section 15).
-    Like gesv, it refuses a non-finite or exactly singular matrix."""
+    Here instead of np.linalg.solve: numba's binding of that and its error formatting
+    were, with the row assignment ``geometry._moments`` no longer makes, half of the 2D
+    kernels' cold compile (7.4-8.5 s, now 3.5-4.1 s).  The weights agree with gesv's
+    to rounding (1e-15 relative; workflow/notes/speed.md, section 15).  Like gesv, it
+    refuses a non-finite or exactly singular matrix."""
     n = rhs.shape[0]
     for a in range(n):
         for b in range(n):
