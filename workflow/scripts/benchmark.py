@@ -127,12 +127,7 @@ def main(argv):
         with out.open(newline="") as fh:
             old = {r["run"]: r for r in csv.DictReader(fh)}
     fields = list(next(iter(new.values())))
-    # rows kept from an older file without the repeat columns: one run each
-    for r in old.values():
-        if "repeats" not in r:
-            r.update(wall_min_s=r["wall_time_s"], wall_max_s=r["wall_time_s"],
-                     wall_times_s=r["wall_time_s"], repeats=1)
-    rows = [new.get(n) or {k: old[n].get(k, "") for k in fields} for n in RUNS if n in new or n in old]
+    rows = [new.get(n) or old[n] for n in RUNS if n in new or n in old]
     with out.open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=fields)
         w.writeheader()

@@ -778,10 +778,7 @@ def _simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields, bou
                 history[done] = _absmax(u)
             break
         if record:
-            umax = 0.0
-            for j in range(n):
-                umax = max(umax, abs(un[j]))
-            history[step + 1] = umax
+            history[step + 1] = _absmax(un)
         u, un = un, u
     positions(s0, h0, done * dt, x, b1)
     return x, u, count, unstable, done
