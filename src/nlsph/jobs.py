@@ -14,9 +14,13 @@ writes its stamp file (its stamp and the SHA-256 of each output), which is how a
 later parse knows the outputs are what this code and config produce
 (:mod:`nlsph.freshness`).  The stamp file also records where the job's time went
 (``timing``: ``startup_s`` from the process' start to the first line of work, i.e.
-interpreter, imports and the job's own module; ``inputs_s``; ``compute_s``;
-``write_s``, and the process' ``cpu_s`` and ``max_rss_mb``), which is how the per-job
-overhead is measured (README, job times).
+interpreter, imports and the job's own module; ``inputs_s``; ``jit_s``, the module's
+``warm_up(cfg)`` if it has one, which loads its compiled kernels from numba's cache or
+compiles them; ``compute_s``; ``write_s``, and the process' ``cpu_s`` and
+``max_rss_mb``), which is how the per-job overhead is measured (README, job times).
+The result's ``wall_time_s`` is the computation alone: ``run``/``run_level`` after the
+warm-up, so that a job that compiled (an empty cache, or a kernel edited since the cache
+was written) reports the same computation time as one that loaded.
 """
 
 from __future__ import annotations
@@ -105,6 +109,10 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
         clock.lap("startup_s")
         parts = _datasets(spec["inputs"]) if role == "merge" else None
         clock.lap("inputs_s")
+        warm_up = getattr(mod, "warm_up", None)
+        if warm_up is not None and role != "merge":
+            warm_up(cfg)                        # compiled kernels: loaded from numba's cache, or compiled
+        clock.lap("jit_s")
         t0 = time.perf_counter()
         if role == "run":
             ds = mod.run(cfg, *([list(spec["inputs"])] if spec["inputs"] else []))

@@ -364,7 +364,8 @@ def _kind(rule: str, level: bool) -> str:
 def _job_times_block(results: Path) -> str:
     """Per rule family: jobs, total and median job time (Snakemake ``benchmark:`` files),
     and the median phases each job recorded in its stamp (start-up = interpreter,
-    imports and the job's module; compute = the job's own work)."""
+    imports and the job's module; JIT = loading or compiling the compiled kernels, for the
+    experiments that have them, and their total; compute = the job's own work)."""
     rows = []
     for tsv in sorted((results / "benchmarks").rglob("*.tsv")):
         try:
@@ -388,12 +389,14 @@ def _job_times_block(results: Path) -> str:
     ph = pd.DataFrame(phases)
     df = pd.DataFrame(rows, columns=["kind", "rule", "s"])
     lines = ["| kind | jobs | total job time (s) | median (s) | max (s) | median start-up (s) "
-             "| median compute (s) |", "|---|---|---|---|---|---|---|"]
+             "| median JIT (s) | total JIT (s) | median compute (s) |", "|---|---|---|---|---|---|---|---|---|"]
     for kind, g in df.groupby("kind"):
         p = ph[ph["kind"] == kind] if len(ph) else ph
-        med = (lambda c: _f(p[c].median(), ".2f") if len(p) and c in p else "-")
+        has = (lambda c: len(p) and c in p and p[c].notna().any())
+        med = (lambda c: _f(p[c].median(), ".2f") if has(c) else "-")
+        jit_total = f"{p['jit_s'].sum():.1f}" if has("jit_s") else "-"
         lines.append(f"| {kind} | {len(g)} | {g.s.sum():.1f} | {g.s.median():.2f} | {g.s.max():.1f} "
-                     f"| {med('startup_s')} | {med('compute_s')} |")
+                     f"| {med('startup_s')} | {med('jit_s')} | {jit_total} | {med('compute_s')} |")
     return "\n".join(lines) + "\n"
 
 

@@ -55,7 +55,7 @@ def job_times(results: Path) -> tuple[float, float, int]:
     n = 0
     for js in results.rglob("stamps/**/*.json"):
         timing = json.loads(js.read_text()).get("timing") or {}
-        wall += sum(timing.get(k, 0.0) for k in ("startup_s", "inputs_s", "compute_s", "write_s"))
+        wall += sum(timing.get(k, 0.0) for k in ("startup_s", "inputs_s", "jit_s", "compute_s", "write_s"))
         cpu += timing.get("cpu_s", 0.0)
         n += 1
     return wall, cpu, n

@@ -144,6 +144,14 @@ def _warmup(model: str) -> None:
              np.zeros((2, 3, 3), complex), sources.FIELDS, BLOWUP, np.zeros(2))
 
 
+def warm_up(cfg: dict) -> None:
+    """Load (or compile) the entry point of each model the experiment runs:
+    ``cfg["models"]``, else ``cfg["model"]``.  The job calls this before ``run`` and
+    books it as JIT time, apart from the computation (:mod:`nlsph.jobs`)."""
+    for model in cfg["models"] if "models" in cfg else [cfg["model"]]:
+        _warmup(model)
+
+
 def _model_dataset(cfg: dict, model: str, kernel: str) -> xr.Dataset:
     import xarray as xr
 

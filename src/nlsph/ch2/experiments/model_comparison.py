@@ -3,4 +3,4 @@
 Reads ``results/ch2/model2_ac.nc`` for Model II when its config matches (else recomputes).
 """
 
-from ..runs import check, estimate, run  # noqa: F401
+from ..runs import check, estimate, run, warm_up  # noqa: F401

@@ -21,7 +21,7 @@ import numpy as np
 
 from ... import stability
 from .. import stress
-from ..runs import cfl_limit
+from ..runs import cfl_limit, warm_up  # noqa: F401
 
 if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
     import xarray as xr

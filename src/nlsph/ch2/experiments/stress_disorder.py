@@ -15,6 +15,7 @@ import numpy as np
 from ... import stability
 from ...rates import lsq_order, verdict as rate_verdict
 from .. import stress
+from ..runs import warm_up  # noqa: F401
 
 if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
     import xarray as xr

@@ -17,11 +17,18 @@ import numpy as np
 from ... import stability
 from ...rates import lsq_order
 from .. import sources, stress
+from .. import runs
 
 if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
     import xarray as xr
 
 THESIS = "Lemma 6 (positivity needs mu >= ||c - b||_inf); maximum principle for constant c"
+
+
+def warm_up(cfg: dict) -> None:
+    """Both models' compiled kernels: the runs are Model II's, and the maximum-principle
+    check runs Model I too (the job books this as JIT time, nlsph.jobs)."""
+    runs.warm_up({"models": ["I", "II"]})
 
 
 def check(name: str, cfg: dict) -> None:

@@ -20,7 +20,7 @@ from nlsph.workprecision import dataset
 from .. import sources
 from ..kernels import get_kernel
 from ..labels import EQUATIONS, PATHS
-from ..runs import n_steps, simulate_run, source_coefficients
+from ..runs import n_steps, simulate_run, source_coefficients, warm_up  # noqa: F401
 from ..runs import check as _check_run
 
 KERNEL = {"I": "singular", "II": "bspline"}

@@ -163,6 +163,14 @@ def levels(cfg: dict) -> dict[str, dict]:
     return out
 
 
+def warm_up(cfg: dict) -> None:
+    """Load (or compile) the 2D assembly kernels (``solver.warm_up``) before the timed
+    solves; the job books this as JIT time, apart from the computation (nlsph.jobs)."""
+    from .solver import warm_up as warm_up_solver
+
+    warm_up_solver()
+
+
 def run_level(lv: dict) -> xr.Dataset:
     """Solve one (method, delta) on the grids h = delta/h_ratio and delta/(2 h_ratio).
 

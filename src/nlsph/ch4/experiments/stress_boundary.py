@@ -59,6 +59,15 @@ def check(name: str, cfg: dict) -> None:
         ring(N, max(cfg["eps_2d"]))
 
 
+def warm_up(cfg: dict) -> None:
+    """The 2D assembly kernels, when the 2D part is configured (the job books this as
+    JIT time, nlsph.jobs)."""
+    if "eps_2d" in cfg:
+        from ..dirichlet2d.solver import warm_up as warm_up_solver
+
+        warm_up_solver()
+
+
 def grid_size(cfg: dict) -> int:
     """N = 4 h_ratio_2d / delta_2d grid nodes per side (an even integer: the hole's centre is a node)."""
     n = 4.0 * cfg["h_ratio_2d"] / cfg["delta_2d"]

@@ -10,6 +10,7 @@ from __future__ import annotations
 from nlsph.workprecision import dataset
 
 from ..dirichlet2d.experiments import check as _check
+from ..dirichlet2d.experiments import warm_up  # noqa: F401
 
 
 def check(name: str, cfg: dict) -> None:
