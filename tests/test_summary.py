@@ -184,7 +184,7 @@ def test_pipeline_wall_time_block_says_whether_each_target_is_met(tmp_path):
     ]).to_csv(tmp_path / "benchmarks" / "wall_time.csv", index=False)
     rows = summary.render_block("pipeline-wall-time", tmp_path).splitlines()[2:]
     assert rows[0].startswith("| all-warm |")
-    assert "| 136.0 | (1 run) | 246.5 | 131 | ≤ 90 s: not met | abc1234 |" in rows[0]
+    assert "| 136.0 | (1 run) | 246.5 | - | 131 | ≤ 90 s: not met | abc1234 |" in rows[0]   # no JIT column
     assert "≤ 30 s: met | abc1234 (dirty) |" in rows[1]
     assert rows[2].endswith("| 30 |  | abc1234 |")
 
@@ -194,16 +194,16 @@ def test_pipeline_wall_time_block_reports_the_median_and_how_many_runs_met_the_t
     pd.DataFrame([
         {"run": "all-warm", "config": "config/config.yaml", "targets": "all", "numba_cache": "warm",
          "wall_time_s": 88.0, "wall_min_s": 84.0, "wall_max_s": 95.0, "wall_times_s": "95.0 84.0 88.0",
-         "job_time_s": 160.0, "job_cpu_s": 150.0, "jobs": 131, "repeats": 3, "cores": 2,
+         "job_time_s": 160.0, "job_cpu_s": 150.0, "job_jit_s": 1.5, "jobs": 131, "repeats": 3, "cores": 2,
          "target_s": 90.0, "commit": "abc1234", "dirty": False},
         {"run": "quick-warm", "config": "config/quick.yaml", "targets": "all", "numba_cache": "warm",
          "wall_time_s": 31.0, "wall_min_s": 29.0, "wall_max_s": 33.0, "wall_times_s": "29.0 31.0 33.0",
-         "job_time_s": 50.0, "job_cpu_s": 40.0, "jobs": 118, "repeats": 3, "cores": 2,
+         "job_time_s": 50.0, "job_cpu_s": 40.0, "job_jit_s": 19.0, "jobs": 118, "repeats": 3, "cores": 2,
          "target_s": 30.0, "commit": "abc1234", "dirty": False},
     ]).to_csv(tmp_path / "benchmarks" / "wall_time.csv", index=False)
     rows = summary.render_block("pipeline-wall-time", tmp_path).splitlines()[2:]
-    assert "| 88.0 | 84.0–95.0 (3 runs) | 160.0 | 131 | ≤ 90 s: met (2 of 3 runs) |" in rows[0]
-    assert "| 31.0 | 29.0–33.0 (3 runs) | 50.0 | 118 | ≤ 30 s: not met (1 of 3 runs) |" in rows[1]
+    assert "| 88.0 | 84.0–95.0 (3 runs) | 160.0 | 1.5 | 131 | ≤ 90 s: met (2 of 3 runs) |" in rows[0]
+    assert "| 31.0 | 29.0–33.0 (3 runs) | 50.0 | 19.0 | 118 | ≤ 30 s: not met (1 of 3 runs) |" in rows[1]
 
 
 def _benchmark_script():
@@ -218,12 +218,13 @@ def _benchmark_script():
 
 def test_benchmark_rows_hold_the_median_the_range_and_every_run():
     bm = _benchmark_script()
-    runs = [{"wall": w, "job": j, "cpu": j - 5, "jobs": 131, "warm": True}
-            for w, j in ((95.04, 170.0), (84.0, 150.0), (88.26, 160.0))]
+    runs = [{"wall": w, "job": j, "cpu": j - 5, "jit": k, "jobs": 131, "warm": True}
+            for w, j, k in ((95.04, 170.0, 2.0), (84.0, 150.0, 1.0), (88.26, 160.0, 20.0))]
     r = bm.row("all-warm", runs)
     assert (r["wall_time_s"], r["wall_min_s"], r["wall_max_s"]) == (88.3, 84.0, 95.0)
     assert r["wall_times_s"] == "95.0 84.0 88.3"
     assert (r["job_time_s"], r["repeats"], r["numba_cache"], r["target_s"]) == (160.0, 3, "warm", 90.0)
+    assert r["job_jit_s"] == 2.0                     # the median of the runs' JIT totals
     with pytest.raises(SystemExit, match="--repeats"):
         bm.main(["--repeats", "0", "all-warm"])
     with pytest.raises(SystemExit, match="unknown run"):

@@ -307,9 +307,9 @@ def _pipeline_wall_time_block(results: Path) -> str:
     if not path.exists():
         return "(not measured: run `make benchmark`)\n"
     df = pd.read_csv(path, keep_default_na=False, dtype={"wall_times_s": str})
-    lines = ["| run | config | numba cache | wall time (s), median | range (s) | job time (s) | jobs "
-             "| target | commit |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| run | config | numba cache | wall time (s), median | range (s) | job time (s) "
+             "| of it JIT (s) | jobs | target | commit |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in df.itertuples(index=False):
         times = [float(t) for t in str(getattr(r, "wall_times_s", r.wall_time_s)).split()]
         span = f"{min(times):.1f}–{max(times):.1f} ({len(times)} runs)" if len(times) > 1 else "(1 run)"
@@ -321,8 +321,10 @@ def _pipeline_wall_time_block(results: Path) -> str:
             if len(times) > 1:
                 target += f" ({met} of {len(times)} runs)"
         commit = f"{r.commit}{' (dirty)' if str(r.dirty) == 'True' else ''}"
+        jit = getattr(r, "job_jit_s", "")         # rows written before the JIT phase existed: none
+        jit = f"{float(jit):.1f}" if jit != "" else "-"
         lines.append(f"| {r.run} | `{r.config}` {r.targets} | {r.numba_cache} | {float(r.wall_time_s):.1f} "
-                     f"| {span} | {float(r.job_time_s):.1f} | {r.jobs} | {target} | {commit} |")
+                     f"| {span} | {float(r.job_time_s):.1f} | {jit} | {r.jobs} | {target} | {commit} |")
     return "\n".join(lines) + "\n"
 
 

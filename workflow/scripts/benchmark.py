@@ -21,7 +21,7 @@ single run could both meet and miss a target.
 
 Writes results/benchmarks/wall_time.csv: run, config, targets, numba cache, median wall
 time and its range, the sum of the jobs' own times from their stamps (start-up to output
-written) and CPU seconds (medians), the number of jobs, the repeats, the target the
+written), their CPU seconds and their JIT phases (medians), the number of jobs, the repeats, the target the
 issue set (whole DAG <= 90 s, quick <= 30 s) and the commit. The README's "pipeline
 wall time" block is generated from it. The chapters' per-job ``benchmark:`` files stay
 in the run directories (from the last round).
@@ -49,16 +49,18 @@ RUNS = {"all-cold": (FULL, ["all"], "full", True), "all-warm": (FULL, ["all"], "
         **{f"chapter-{ch}": (FULL, [f"chapter_{ch}"], "full", False) for ch in CHAPTERS}}
 
 
-def job_times(results: Path) -> tuple[float, float, int]:
-    """Sum of the jobs' own wall times (stamp phases) and CPU seconds, and the job count."""
-    wall = cpu = 0.0
+def job_times(results: Path) -> tuple[float, float, float, int]:
+    """Sum of the jobs' own wall times (stamp phases), CPU seconds and JIT phases (numba's
+    cache loaded, or the kernels compiled), and the job count."""
+    wall = cpu = jit = 0.0
     n = 0
     for js in results.rglob("stamps/**/*.json"):
         timing = json.loads(js.read_text()).get("timing") or {}
         wall += sum(timing.get(k, 0.0) for k in ("startup_s", "inputs_s", "jit_s", "compute_s", "write_s"))
         cpu += timing.get("cpu_s", 0.0)
+        jit += timing.get("jit_s", 0.0)
         n += 1
-    return wall, cpu, n
+    return wall, cpu, jit, n
 
 
 def _git(*args) -> str:
@@ -81,9 +83,9 @@ def run(name: str) -> dict:
     t0 = time.perf_counter()
     subprocess.run(cmd, check=True, cwd=REPO)
     wall = time.perf_counter() - t0
-    jt, cpu, n = job_times(work / "results")
-    print(f"{name}: {wall:.1f} s wall, {jt:.1f} s of job time ({n} jobs)", flush=True)
-    return {"wall": wall, "job": jt, "cpu": cpu, "jobs": n, "warm": warm}
+    jt, cpu, jit, n = job_times(work / "results")
+    print(f"{name}: {wall:.1f} s wall, {jt:.1f} s of job time, {jit:.1f} s of it JIT ({n} jobs)", flush=True)
+    return {"wall": wall, "job": jt, "cpu": cpu, "jit": jit, "jobs": n, "warm": warm}
 
 
 def row(name: str, runs: list[dict]) -> dict:
@@ -98,6 +100,7 @@ def row(name: str, runs: list[dict]) -> dict:
             "wall_times_s": " ".join(f"{w:.1f}" for w in walls),
             "job_time_s": round(statistics.median(r["job"] for r in runs), 1),
             "job_cpu_s": round(statistics.median(r["cpu"] for r in runs), 1),
+            "job_jit_s": round(statistics.median(r.get("jit", 0.0) for r in runs), 1),
             "jobs": runs[-1]["jobs"], "repeats": len(runs), "cores": 2,
             "target_s": TARGET_S.get(kind, ""), "commit": _git("rev-parse", "--short", "HEAD"),
             "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "src", "config",
