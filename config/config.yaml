@@ -218,7 +218,7 @@ ch4_2d:
     methods: [proposed, morris, constant]
     repeats: 3
     baseline_max_unknowns: 10000   # SuperLU grows like n^2.6: delta = 0.4 only
-    baseline_repeats: 1            # one SuperLU solve there takes ~5 s, 60x the FFT solve
+    baseline_repeats: 1            # one SuperLU solve there takes seconds, the FFT solve a fraction of one
   dirichlet_particles_2d:    # issue 13: particle schemes around the hole (lattice, perturbed)
     kernel: linear
     methods: [proposed, proposed_volfrac, constant, morris, morris_capped, morris_radial]

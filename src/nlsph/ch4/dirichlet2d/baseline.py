@@ -16,6 +16,14 @@ import scipy.sparse.linalg as spla
 
 from .solver import Discretization
 
+#: SuperLU's column ordering. Of scipy's four, the minimum-degree ordering of A^T A was the
+#: fastest on these matrices (delta = 0.4, N = 80, 5143 unknowns, 1.2 M entries, two
+#: sessions' measurements): 2.5-3.9 s per method against 4.6-6.2 s for the default COLAMD,
+#: 5.2/3.5 s for MMD_AT_PLUS_A and 2.9-4.6 s for NATURAL, with solutions equal to 2e-14.
+#: The baseline is meant to be the best a user gets from scipy.sparse's direct solver, so
+#: that the speed-up reported against it is not flattered by a default.
+PERMC_SPEC = "MMD_ATA"
+
 
 def sparse_matrix(D: Discretization) -> sp.csr_matrix:
     """The operator of ``D`` as a CSR matrix (n_unknowns, n_unknowns).
@@ -41,7 +49,8 @@ def sparse_matrix(D: Discretization) -> sp.csr_matrix:
 
 
 def solve_direct(method: str, delta: float, N: int, f=None):
-    """Assemble one (method, delta, N) case as a sparse matrix and solve it by SuperLU.
+    """Assemble one (method, delta, N) case as a sparse matrix and solve it by SuperLU
+    (ordering :data:`PERMC_SPEC`).
 
     Parameters
     ----------
@@ -75,5 +84,5 @@ def solve_direct(method: str, delta: float, N: int, f=None):
     f = mf.source if f is None else f
     b = f(D.x[:, 0], D.x[:, 1])
     A = sparse_matrix(D).tocsc()
-    u = spla.splu(A).solve(b)
+    u = spla.splu(A, permc_spec=PERMC_SPEC).solve(b)
     return u, D

@@ -32,6 +32,6 @@ def run(cfg: dict):
     for r in rows:
         r["size"] = r["delta"]
         r["time_spread_s"] = r["spread_s"]
-    ds = dataset(rows, "delta", "chapter 4, 2D Dirichlet methods (§4.2.1)", "scipy.sparse direct solve", reps)
+    ds = dataset(rows, "delta", "chapter 4, 2D Dirichlet methods (§4.2.1)", "scipy.sparse direct solve (SuperLU, MMD_ATA ordering)", reps)
     ds.attrs["thesis_reproduces"] = "cost of (4.10), (4.6), (4.5) in 2D (§4.2.1)"
     return ds
