@@ -115,3 +115,17 @@ def test_1d_benchmark_times_its_experiments_and_skips_the_block_s_others(tmp_pat
     df = pd.read_csv(tmp_path / "b.csv")
     assert list(df.job) == ["dirichlet_1d_truncation", "total"]
     assert (df.wall_s > 0).all() and (df.cpu_s > 0).all()
+
+
+def test_2d_work_precision_rows_carry_the_baselines_error():
+    from nlsph.ch4.dirichlet2d.work import work_precision
+    from nlsph.workprecision import dataset
+
+    rows = work_precision([0.4], h_ratio=2, methods=["proposed", "morris"], repeats=1,
+                          baseline_max_unknowns=10**6)
+    for r in rows:
+        assert r["baseline_difference"] < 1e-8                  # the same system, GMRES rtol 1e-10
+        assert abs(r["baseline_error"] - r["error"]) <= r["baseline_difference"] + 1e-15
+    ds = dataset([dict(r, size=r["delta"], time_spread_s=r["spread_s"]) for r in rows], "delta", "2D",
+                 "scipy.sparse direct solve", 1)
+    assert np.isfinite(ds.baseline_error.values).all() and np.isfinite(ds.speedup_over_baseline.values).all()

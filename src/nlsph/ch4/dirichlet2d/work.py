@@ -37,8 +37,9 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
     list of dict
         One row per (method, delta): method, delta, N, n_unknowns, error (max nodal),
         time_s, spread_s, iterations, assemble_s, operator_apply_s, precond_apply_s,
-        solve_s, baseline_time_s, baseline_spread_s, baseline_difference (max |u - u_direct|),
-        NaN where the baseline was not run.
+        solve_s, baseline_time_s, baseline_spread_s, baseline_error (max nodal error of the
+        direct solve) and baseline_difference (max |u - u_direct|), NaN where the baseline
+        was not run.
     """
     rows = []
     warm = set()
@@ -56,7 +57,7 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
             row = dict(method=meth, delta=float(d), N=N, n_unknowns=int(D.idx.size),
                        error=float(np.abs(u - mf.exact(D.x[:, 0], D.x[:, 1])).max()),
                        time_s=t, spread_s=spread, baseline_time_s=np.nan, baseline_spread_s=np.nan,
-                       baseline_difference=np.nan)
+                       baseline_error=np.nan, baseline_difference=np.nan)
             row.update({k: D.info[k] for k in ("iterations", "assemble_s", "operator_apply_s",
                                                "precond_apply_s", "solve_s")})
             if D.idx.size <= baseline_max_unknowns:
@@ -64,6 +65,7 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
                 tb, sb, (ub, _) = median_time(lambda: solve_direct(meth, d, N), nb)
                 sb = sb if nb > 1 else np.nan
                 row.update(baseline_time_s=tb, baseline_spread_s=sb,
+                           baseline_error=float(np.abs(ub - mf.exact(D.x[:, 0], D.x[:, 1])).max()),
                            baseline_difference=float(np.abs(u - ub).max()))
             rows.append(row)
     return rows
