@@ -21,8 +21,8 @@ single run could both meet and miss a target.
 
 Writes results/benchmarks/wall_time.csv: run, config, targets, numba cache, median wall
 time and its range, the sum of the jobs' own times from their stamps (start-up to output
-written), their CPU seconds and their JIT phases (medians), the number of jobs, the repeats, the target the
-issue set (whole DAG <= 90 s, quick <= 30 s) and the commit. The README's "pipeline
+written), their CPU seconds and their JIT phases (medians), the number of jobs, the
+repeats, the target the issue set (whole DAG <= 90 s, quick <= 30 s) and the commit. The README's "pipeline
 wall time" block is generated from it. The chapters' per-job ``benchmark:`` files stay
 in the run directories (from the last round).
 """

@@ -8,15 +8,15 @@ from nlsph.timing import median_time
 
 from . import manufactured as mf
 from .baseline import solve_direct
-from .solver import METHODS, Discretization
+from .solver import METHODS, Discretization, warm_up
 
 
 def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_unknowns=25000,
                    baseline_repeats=None):
     """Error and wall time of assembly + solve per (method, delta) on h = delta/(2 h_ratio).
 
-    Each method is run once untimed on the first delta before its timed calls (its
-    first call loads the compiled kernels from numba's cache, or compiles them).
+    The compiled kernels are loaded (or compiled) by ``solver.warm_up`` before any
+    timed call, once for every method.
 
     Parameters
     ----------
@@ -41,8 +41,8 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
         direct solve) and baseline_difference (max |u - u_direct|), NaN where the baseline
         was not run.
     """
+    warm_up()
     rows = []
-    warm = set()
     for d in deltas:
         N = int(round(8 * h_ratio / d))
         for meth in methods:
@@ -50,12 +50,10 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
                 D = Discretization(meth, d, N)
                 return D, D.solve(mf.source(D.x[:, 0], D.x[:, 1]))
 
-            if meth not in warm:        # the first call of a method loads its compiled kernels
-                fast()
-                warm.add(meth)
             t, spread, (D, u) = median_time(fast, repeats)
+            exact = mf.exact(D.x[:, 0], D.x[:, 1])
             row = dict(method=meth, delta=float(d), N=N, n_unknowns=int(D.idx.size),
-                       error=float(np.abs(u - mf.exact(D.x[:, 0], D.x[:, 1])).max()),
+                       error=float(np.abs(u - exact).max()),
                        time_s=t, spread_s=spread, baseline_time_s=np.nan, baseline_spread_s=np.nan,
                        baseline_error=np.nan, baseline_difference=np.nan)
             row.update({k: D.info[k] for k in ("iterations", "assemble_s", "operator_apply_s",
@@ -65,7 +63,7 @@ def work_precision(deltas, h_ratio=4, methods=METHODS, repeats=3, baseline_max_u
                 tb, sb, (ub, _) = median_time(lambda: solve_direct(meth, d, N), nb)
                 sb = sb if nb > 1 else np.nan
                 row.update(baseline_time_s=tb, baseline_spread_s=sb,
-                           baseline_error=float(np.abs(ub - mf.exact(D.x[:, 0], D.x[:, 1])).max()),
+                           baseline_error=float(np.abs(ub - exact).max()),
                            baseline_difference=float(np.abs(u - ub).max()))
             rows.append(row)
     return rows
