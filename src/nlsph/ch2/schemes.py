@@ -43,8 +43,17 @@ FAST = {"nnan", "ninf", "nsz", "arcp", "afn"}      # a set: numba rejects a froz
 # and far below any spacing.  The kernels themselves (P, F) still end at R.
 TIE = 1e-12
 
+# The small helpers below are ordinary compiled functions, which LLVM inlines when it
+# links a kernel. With numba's inline="always" each call site was copied into the
+# caller's IR and typed and lowered again: an empty cache compiled Model I in 9.5 s
+# instead of 7.5 s, and Model II in 10.4 s instead of 9.7 s. Without it the results
+# are bit-identical and the kernels as fast (24 runs, both models, every path).
+# error_model="numpy" keeps the division semantics they had inside the kernels (inf,
+# no ZeroDivisionError check). Only ``_simulate`` is inlined by numba: with ``model`` a
+# constant there, numba drops the other model's branches before typing them.
 
-@numba.njit(cache=True, inline="always")
+
+@numba.njit(cache=True, error_model="numpy")
 def cutoff(R):
     """The largest distance counted as a neighbour of horizon R: R (1 + TIE)."""
     return R * (1.0 + TIE)
@@ -72,7 +81,7 @@ def _lane_sum(buf, n):
     return ((a0 + a1) + (a2 + a3)) + ((a4 + a5) + (a6 + a7))
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _rho(s):
     if s <= 1.0:
         return (2.0 / 3.0) * (1.0 - 1.5 * s * s + 0.75 * s * s * s)
@@ -82,7 +91,7 @@ def _rho(s):
     return 0.0
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _rho_int(s):
     # int_0^s rho
     if s <= 1.0:
@@ -93,7 +102,7 @@ def _rho_int(s):
     return 0.5
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def moment_cdf(a, R, code):
     """P(a) = int_0^min(a,R) r eta(r) dr of the Model I kernels (P(R) = 1)."""
     a = min(a, R)
@@ -104,14 +113,14 @@ def moment_cdf(a, R, code):
     return -2.0 * s * _rho(s) + 2.0 * _rho_int(s)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def antisym_cdf(a, R):
     """F(a) = int_0^min(a,R) w(z) dz of the Model II B-spline kernel (notes item 4)."""
     d = 0.5 * R
     return (2.0 / 3.0 - _rho(min(a, R) / d)) / d
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _atan(x):
     """arctan x as Cephes' atan.c (S. L. Moshier): |x| reduced to [0, 0.66] by x,
     (x - 1)/(x + 1) or -1/x, then x + x^3 P(x^2)/Q(x^2).  Branch-free, so a loop of it
@@ -131,7 +140,7 @@ def _atan(x):
     return r if x >= 0.0 else -r
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def atan2(y, x):
     """atan2 from ``_atan``: within 2 ulp of libm's (1 ulp on the trajectories; tested).
     x = 0 gives +-pi/2 for y != 0 (never reached here: cos(x0/2) is not 0 in floating point)."""
@@ -141,7 +150,7 @@ def atan2(y, x):
     return r
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _absmax(a):
     """np.max(np.abs(a)) (NaN if any entry is NaN) as a loop: numba's np.max is an
     nditer reduction that costs about 0.4 s of each model's cold compile."""
@@ -155,7 +164,7 @@ def _absmax(a):
     return m
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _all_finite(a):
     """np.all(np.isfinite(a)) as a loop (cheaper to compile)."""
     for j in range(a.size):
@@ -245,7 +254,7 @@ def _source(cosx, sinx, t, coef, side, out):
             out[j] += (ar * pr - ai * pi) + (br * pr - bi * (-pi))
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def model1_weights(xe, m, s, R, code, W):
     """Model I weights W^L_{k,j} (thesis eq. 2.5) of the particle at xe[m], upwind side s.
 
@@ -271,7 +280,7 @@ def model1_weights(xe, m, s, R, code, W):
         k += 1
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def model2_weights(xe, m, s, R, W):
     """Model II weights W_{j,j+sk} (section 2.2.2) on side s = +1 (right) or -1 (left).
 
@@ -468,7 +477,7 @@ def _model2_pairs(xe, ue, che, she, r, lo, hi, valid_lo, valid_hi, R, c0, c2, b1
         P[v1:hi] = 0.0
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _add_terms(act, W, ta, tq, td, a, d, e):
     # the sums A, D, N plus one neighbour's terms with weight W, if it counts (act)
     return (a + (ta * W if act else 0.0), d + (tq * W if act else 0.0),
