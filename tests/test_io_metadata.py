@@ -17,7 +17,8 @@ import xarray as xr
 from nlsph import io, metadata
 
 PROVENANCE = ("experiment", "thesis", "thesis_reproduces", "git_commit", "git_dirty",
-              "config_json", "package_versions", "wall_time_s", "created", "host_cpus")
+              "config_json", "package_versions", "wall_time_s", "created", "host_cpus",
+              "host_cpu")
 CF_ACDD = ("Conventions", "title", "summary", "history", "source", "references",
            "date_created", "license")
 
@@ -51,6 +52,18 @@ def test_global_attributes(written):
     assert ds.attrs["thesis_reproduces"] == "Prop. 12" and "Prop. 12" in ds.attrs["title"]
     assert ds.attrs["date_created"] == ds.attrs["created"]
     assert json.loads(ds.attrs["config_json"]) == {"deltas": [0.2, 0.1, 0.05]}
+    assert ds.attrs["host_cpu"] == io.cpu_model() != ""
+
+
+def test_cpu_is_named_with_its_widest_vector_extension():
+    xeon = ("processor\t: 0\nmodel name\t: Intel(R) Xeon(R) Platinum 8488C\n"
+            "flags\t\t: fpu sse4_2 avx avx2 fma avx512f avx512dq\nprocessor\t: 1\n"
+            "model name\t: Intel(R) Xeon(R) Platinum 8488C\n")
+    assert io.describe_cpu(xeon) == "Intel(R) Xeon(R) Platinum 8488C (avx512f)"
+    assert io.describe_cpu("model name\t: AMD EPYC\nflags\t: sse4_2 avx avx2 fma\n") == "AMD EPYC (avx2)"
+    assert io.describe_cpu("Features\t: fp asimd evtstrm\nModel\t: Raspberry Pi 4\n") == "Raspberry Pi 4 (asimd)"
+    assert io.describe_cpu("model name\t: QEMU Virtual CPU\n") == "QEMU Virtual CPU"
+    assert io.describe_cpu("") == ""
 
 
 def test_every_variable_described(written):

@@ -184,9 +184,9 @@ def test_pipeline_wall_time_block_says_whether_each_target_is_met(tmp_path):
     ]).to_csv(tmp_path / "benchmarks" / "wall_time.csv", index=False)
     rows = summary.render_block("pipeline-wall-time", tmp_path).splitlines()[2:]
     assert rows[0].startswith("| all-warm |")
-    assert "| 136.0 | (1 run) | 246.5 | - | 131 | ≤ 90 s: not met | abc1234 |" in rows[0]   # no JIT column
+    assert "| 136.0 | (1 run) | 246.5 | - | 131 | ≤ 90 s: not met | abc1234 | - |" in rows[0]  # no JIT, CPU
     assert "≤ 30 s: met | abc1234 (dirty) |" in rows[1]
-    assert rows[2].endswith("| 30 |  | abc1234 |")
+    assert rows[2].endswith("| 30 |  | abc1234 | - |")
 
 
 def test_pipeline_wall_time_block_reports_the_median_and_how_many_runs_met_the_target(tmp_path):
@@ -199,11 +199,12 @@ def test_pipeline_wall_time_block_reports_the_median_and_how_many_runs_met_the_t
         {"run": "quick-warm", "config": "config/quick.yaml", "targets": "all", "numba_cache": "warm",
          "wall_time_s": 31.0, "wall_min_s": 29.0, "wall_max_s": 33.0, "wall_times_s": "29.0 31.0 33.0",
          "job_time_s": 50.0, "job_cpu_s": 40.0, "job_jit_s": 19.0, "jobs": 118, "repeats": 3, "cores": 2,
-         "target_s": 30.0, "commit": "abc1234", "dirty": False},
+         "target_s": 30.0, "commit": "abc1234", "dirty": False, "cpu": "AMD EPYC (avx2)"},
     ]).to_csv(tmp_path / "benchmarks" / "wall_time.csv", index=False)
     rows = summary.render_block("pipeline-wall-time", tmp_path).splitlines()[2:]
     assert "| 88.0 | 84.0–95.0 (3 runs) | 160.0 | 1.5 | 131 | ≤ 90 s: met (2 of 3 runs) |" in rows[0]
     assert "| 31.0 | 29.0–33.0 (3 runs) | 50.0 | 19.0 | 118 | ≤ 30 s: not met (1 of 3 runs) |" in rows[1]
+    assert rows[0].endswith("| abc1234 | - |") and rows[1].endswith("| abc1234 | AMD EPYC (avx2) |")
 
 
 def _benchmark_script():

@@ -139,7 +139,7 @@ def provenance(experiment: str, cfg: dict, wall_time: float, thesis: str = "",
 
     The provenance names (``experiment``, ``thesis``, ``thesis_reproduces``,
     ``git_commit``, ``git_dirty``, ``config_json``, ``package_versions``,
-    ``wall_time_s``, ``created``, ``host_cpus``) are read by the tables, the
+    ``wall_time_s``, ``created``, ``host_cpus``, ``host_cpu``) are read by the tables, the
     benchmarks and the reviews and do not change; the CF/ACDD attributes
     (``Conventions``, ``title``, ``summary``, ``history``, ``source``,
     ``references``, ``date_created``, ``license``) describe the file to generic tools.
@@ -171,7 +171,41 @@ def provenance(experiment: str, cfg: dict, wall_time: float, thesis: str = "",
         "wall_time_s": float(wall_time),
         "created": created,
         "host_cpus": os.cpu_count() or 0,
+        "host_cpu": cpu_model(),
     }
+
+
+@lru_cache(maxsize=1)
+def cpu_model() -> str:
+    """The processor the numbers were computed on: its model name and widest vector
+    extension, e.g. ``"AMD EPYC (avx2)"``.
+
+    The timings depend on it, and so do the last bits of some results: NumPy's and
+    OpenBLAS's kernels, and numba's code, are chosen for the host's vector width (the
+    archive's chapter-2 stress results moved by up to 5e-14 relative between a Xeon
+    with AVX-512 and an EPYC with AVX2, for the same code).  Linux ``/proc/cpuinfo``;
+    elsewhere ``platform.processor()``.
+    """
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        text = ""
+    return describe_cpu(text) or platform.processor() or platform.machine() or "unknown"
+
+
+def describe_cpu(cpuinfo: str) -> str:
+    """``"<model name> (<widest vector extension>)"`` from the text of /proc/cpuinfo
+    (x86 ``model name``/``flags``, Arm ``Model``/``Features``); "" if it names no model."""
+    name, flags = "", set()
+    for line in cpuinfo.splitlines():
+        key, _, value = line.partition(":")
+        key = key.strip()
+        if key in ("model name", "Model", "cpu model") and not name:
+            name = value.strip()
+        elif key in ("flags", "Features") and not flags:
+            flags = set(value.split())
+    simd = next((f for f in ("avx512f", "avx2", "avx", "sse4_2", "sve", "asimd") if f in flags), "")
+    return f"{name} ({simd})" if name and simd else name
 
 
 def _nlsph_version() -> str:

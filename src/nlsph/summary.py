@@ -308,8 +308,8 @@ def _pipeline_wall_time_block(results: Path) -> str:
         return "(not measured: run `make benchmark`)\n"
     df = pd.read_csv(path, keep_default_na=False, dtype={"wall_times_s": str})
     lines = ["| run | config | numba cache | wall time (s), median | range (s) | job time (s) "
-             "| of it JIT (s) | jobs | target | commit |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| of it JIT (s) | jobs | target | commit | CPU |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in df.itertuples(index=False):
         times = [float(t) for t in str(getattr(r, "wall_times_s", r.wall_time_s)).split()]
         span = f"{min(times):.1f}–{max(times):.1f} ({len(times)} runs)" if len(times) > 1 else "(1 run)"
@@ -323,8 +323,9 @@ def _pipeline_wall_time_block(results: Path) -> str:
         commit = f"{r.commit}{' (dirty)' if str(r.dirty) == 'True' else ''}"
         jit = getattr(r, "job_jit_s", "")         # rows written before the JIT phase existed: none
         jit = f"{float(jit):.1f}" if jit != "" else "-"
+        cpu = getattr(r, "cpu", "") or "-"        # rows written before the CPU was recorded: none
         lines.append(f"| {r.run} | `{r.config}` {r.targets} | {r.numba_cache} | {float(r.wall_time_s):.1f} "
-                     f"| {span} | {float(r.job_time_s):.1f} | {jit} | {r.jobs} | {target} | {commit} |")
+                     f"| {span} | {float(r.job_time_s):.1f} | {jit} | {r.jobs} | {target} | {commit} | {cpu} |")
     return "\n".join(lines) + "\n"
 
 

@@ -22,19 +22,24 @@ single run could both meet and miss a target.
 Writes results/benchmarks/wall_time.csv: run, config, targets, numba cache, median wall
 time and its range, the sum of the jobs' own times from their stamps (start-up to output
 written), their CPU seconds and their JIT phases (medians), the number of jobs, the
-repeats, the target the issue set (whole DAG <= 90 s, quick <= 30 s) and the commit. The README's "pipeline
+repeats, the cores and the CPU (:func:`nlsph.io.cpu_model`; rows measured on different
+processors do not compare), the target the issue set (whole DAG <= 90 s, quick <= 30 s)
+and the commit. The README's "pipeline
 wall time" block is generated from it. The chapters' per-job ``benchmark:`` files stay
 in the run directories (from the last round).
 """
 import argparse
 import csv
 import json
+import os
 import shutil
 import statistics
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+from nlsph.io import cpu_model
 
 REPO = Path(__file__).resolve().parents[2]
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
@@ -101,7 +106,7 @@ def row(name: str, runs: list[dict]) -> dict:
             "job_time_s": round(statistics.median(r["job"] for r in runs), 1),
             "job_cpu_s": round(statistics.median(r["cpu"] for r in runs), 1),
             "job_jit_s": round(statistics.median(r.get("jit", 0.0) for r in runs), 1),
-            "jobs": runs[-1]["jobs"], "repeats": len(runs), "cores": 2,
+            "jobs": runs[-1]["jobs"], "repeats": len(runs), "cores": os.cpu_count(), "cpu": cpu_model(),
             "target_s": TARGET_S.get(kind, ""), "commit": _git("rev-parse", "--short", "HEAD"),
             "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "src", "config",
                                "Snakefile", "workflow/rules", "workflow/scripts"))}

@@ -26,7 +26,7 @@ import xarray as xr
 # Attributes that describe the run, not the result.
 PROVENANCE_ATTRS = {
     "created", "date_created", "date_modified", "date_issued", "history",
-    "wall_time_s", "host_cpus", "hostname", "git_commit", "git_dirty",
+    "wall_time_s", "host_cpus", "host_cpu", "hostname", "git_commit", "git_dirty",
     "package_versions", "code_hash", "command",
     "source",            # "nlsph 0.1.0 (python 3.11.7), git <commit>"
 }
