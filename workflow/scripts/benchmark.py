@@ -105,7 +105,7 @@ def row(name: str, runs: list[dict]) -> dict:
             "wall_times_s": " ".join(f"{w:.1f}" for w in walls),
             "job_time_s": round(statistics.median(r["job"] for r in runs), 1),
             "job_cpu_s": round(statistics.median(r["cpu"] for r in runs), 1),
-            "job_jit_s": round(statistics.median(r.get("jit", 0.0) for r in runs), 1),
+            "job_jit_s": round(statistics.median(r["jit"] for r in runs), 1),
             "jobs": runs[-1]["jobs"], "repeats": len(runs), "cores": os.cpu_count(), "cpu": cpu_model(),
             "target_s": TARGET_S.get(kind, ""), "commit": _git("rev-parse", "--short", "HEAD"),
             "dirty": bool(_git("status", "--porcelain", "--untracked-files=no", "src", "config",
