@@ -59,42 +59,56 @@ def git_state(repo: Path = _REPO) -> tuple[str, bool]:
 
 
 def _dist_fingerprint() -> str:
-    """The installed distributions (their ``*.dist-info`` names carry the versions)."""
+    """The installed distributions: their ``*.dist-info`` names (which carry the
+    versions) and modification times (a reinstall in place rewrites the directory)."""
     import hashlib
 
     names = []
     for entry in sys.path:
         try:
-            names += [f"{entry}/{n}" for n in os.listdir(entry or ".") if n.endswith((".dist-info", ".egg-info"))]
+            with os.scandir(entry or ".") as it:
+                names += [f"{entry}/{e.name} {e.stat().st_mtime_ns}" for e in it
+                          if e.name.endswith((".dist-info", ".egg-info"))]
         except OSError:
             continue
     return hashlib.sha256("\n".join(sorted(names)).encode()).hexdigest()[:16]
 
 
 @lru_cache(maxsize=1)
-def _distributions() -> dict[str, list[str]]:
-    """``importlib.metadata.packages_distributions()``, cached on disk per environment.
+def _distributions() -> tuple[dict[str, list[str]], dict[str, str | None]]:
+    """``importlib.metadata.packages_distributions()`` and the version of each of those
+    distributions (``importlib.metadata.version``; None if it has none), cached on disk
+    per environment.
 
-    Reading every distribution's RECORD costs about 0.3 s, which every job would pay
-    to write its provenance; the cache (``$NLSPH_CACHE_DIR``, default
-    ``.snakemake/nlsph-cache`` in the working directory) is keyed by the list of
-    installed distributions and versions, so installing or upgrading one recomputes it.
+    Reading every distribution's RECORD costs about 0.3 s, and the versions of the ~25
+    distributions a job has imported (each one's METADATA parsed as an e-mail) another
+    17 ms, which every job would pay to write its provenance.  The cache
+    (``$NLSPH_CACHE_DIR``, default ``.snakemake/nlsph-cache`` in the working directory)
+    is keyed by :func:`_dist_fingerprint`, so installing, upgrading or reinstalling a
+    distribution recomputes it.
     """
     cache = Path(os.environ.get("NLSPH_CACHE_DIR", ".snakemake/nlsph-cache"))
-    path = cache / f"distributions-{_dist_fingerprint()}.json"
+    path = cache / f"distributions-v2-{_dist_fingerprint()}.json"
     try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
+        got = json.loads(path.read_text())
+        return got["packages"], got["versions"]
+    except (OSError, ValueError, KeyError, TypeError):
         pass
     dists = _md.packages_distributions()
+    versions = {}
+    for dist in sorted({d for ds in dists.values() for d in ds}):
+        try:
+            versions[dist] = _md.version(dist)
+        except _md.PackageNotFoundError:
+            versions[dist] = None
     try:
         cache.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
-        tmp.write_text(json.dumps(dists, sort_keys=True))
+        tmp.write_text(json.dumps({"packages": dists, "versions": versions}, sort_keys=True))
         os.replace(tmp, path)
     except OSError:                      # a read-only working directory: no cache
         pass
-    return dists
+    return dists, versions
 
 
 def package_versions(modules=None) -> dict[str, str]:
@@ -120,16 +134,12 @@ def package_versions(modules=None) -> dict[str, str]:
     """
     names = sys.modules if modules is None else modules
     top = {str(m).partition(".")[0] for m in list(names)}
-    dists = _distributions()
+    dists, versions = _distributions()
     out = {"python": platform.python_version()}
     for name in sorted(top):
         for dist in dists.get(name, ()):
-            if dist in out:
-                continue
-            try:
-                out[dist] = _md.version(dist)
-            except _md.PackageNotFoundError:
-                continue
+            if dist not in out and versions.get(dist) is not None:
+                out[dist] = versions[dist]
     return out
 
 
