@@ -141,6 +141,52 @@ def test_shared_pieces_give_the_same_matrices_and_count_in_the_boundary_time():
             assert shared.time_distances == prop.time
 
 
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_rowdot_is_numpy_row_sum_bit_for_bit(dim):
+    rng = np.random.default_rng(dim)
+    a, b = rng.standard_normal((5000, dim)), rng.standard_normal((5000, dim))
+    for x, y in ((a, b), (a, a), (a[::2], b[1::2])):
+        assert (sc.rowdot(x, y).view(np.int64) == np.sum(x * y, axis=1).view(np.int64)).all()
+
+
+def test_skew_norm_is_the_sparse_product_formula_bit_for_bit():
+    # skew_norm scales A's entries instead of forming diag(V) A by a sparse product; the
+    # norm must be the textbook one's to the last bit (the archive's asymmetry values)
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    def reference(A, V):
+        M = sp.diags(V) @ A
+        return float(spla.norm(M - M.T))
+
+    X, V = lo.particles_2d(40, 0.3, np.random.default_rng(3))
+    Y, VY = lo.ghosts_2d(40, 0.4)
+    k = lo.get_kernel(2, "linear")
+    c = lo.lattice_normalization(k, 0.4, lo.L_BOX / 40)
+    geom = sc.Hole2D()
+    bulk = sc.bulk_matrix(X, V, 0.4, k, c, geom)
+    for m in sc.METHODS_2D:
+        A = sc.assemble(m, X, V, Y, VY, 0.4, k, c, geom, bulk).A
+        assert sc.skew_norm(A, V) == reference(A, V), m
+    x, V1, xg, VY1, k1, c1 = _set_1d(50, 0.1, 0.3)
+    A1 = sc.assemble("proposed", x, V1, xg, VY1, 0.1, k1, c1, sc.Wall1D()).A
+    assert sc.skew_norm(A1, V1) == reference(A1, V1) > 0
+    # unsorted columns: the same value as the product formula
+    rng = np.random.default_rng(0)
+    i, j = rng.integers(0, 30, 400), rng.integers(0, 30, 400)
+    R = sp.csr_matrix((rng.standard_normal(400), (i, j)), shape=(30, 30))
+    R.has_canonical_format = False
+    R.indices, R.data = R.indices.copy(), R.data.copy()
+    for r in range(30):                     # reverse each row's columns: unsorted, canonical no more
+        a, b = R.indptr[r], R.indptr[r + 1]
+        R.indices[a:b], R.data[a:b] = R.indices[a:b][::-1], R.data[a:b][::-1]
+    R.has_sorted_indices = False
+    Vr = rng.uniform(0.5, 2.0, 30)
+    before = R.indices.copy()
+    assert sc.skew_norm(R, Vr) == reference(R, Vr)
+    assert (R.indices == before).all()      # the caller's matrix is left as it was
+
+
 @pytest.mark.parametrize(("N", "coarse"), [(120, 500), (30, None)])
 def test_v_cycle_is_pyamg_preconditioner_bit_for_bit(N, coarse):
     # the preconditioner skips only the residual norms pyamg's solve computes around the

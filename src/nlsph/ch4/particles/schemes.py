@@ -41,6 +41,16 @@ from .layouts import L_BOX, RadialKernel
 BETA_MAX = 1.5
 
 
+def rowdot(a, b):
+    """``np.sum(a * b, axis=1)`` for (n, dim) arrays, bit for bit: the products added
+    left to right, as NumPy's reduction over so short an axis does, but as whole-column
+    operations (3x faster on the 1.5 M pairs of a level; NumPy reduces row by row)."""
+    s = a[:, 0] * b[:, 0]
+    for k in range(1, a.shape[1]):
+        s = s + a[:, k] * b[:, k]
+    return s
+
+
 @dataclass(frozen=True)
 class Wall1D:
     """Ω = (0, 1): distances to the nearer wall."""
@@ -76,7 +86,7 @@ class Hole2D:
         if variant == "radial":
             return 1.0 - np.hypot(Y[:, 0], Y[:, 1])
         n = X / np.hypot(X[:, 0], X[:, 1])[:, None]
-        return 1.0 - np.sum(Y * n, axis=1)          # |(p - y)·n|, p = n
+        return 1.0 - rowdot(Y, n)                   # |(p - y)·n|, p = n
 
 
 def neighbour_pairs(X, Y, radius, box=None, self_pairs=False):
@@ -115,7 +125,7 @@ class ParticleOperator:
 def bulk_matrix(X, V, delta, kernel: RadialKernel, c, geom):
     """sum_j V_j w_ij (u_i - u_j) over the interior particles, and the pairs it used."""
     i, j, z = neighbour_pairs(X, X, delta, geom.box)
-    wv = c * kernel(np.sqrt(np.sum(z * z, axis=1)), delta) * V[j]
+    wv = c * kernel(np.sqrt(rowdot(z, z)), delta) * V[j]
     n = len(X)
     W = sp.csr_matrix((wv, (i, j)), shape=(n, n))
     return (sp.diags(np.asarray(W.sum(axis=1)).ravel()) - W).tocsr(), (i, j, z, wv)
@@ -136,7 +146,7 @@ def ghost_pairs(X, Y, VY, delta, kernel: RadialKernel, c, geom) -> GhostPairs:
     """Interior-ghost pairs within delta and their weights (:class:`GhostPairs`)."""
     ta = time.perf_counter()
     gi, gj, gz = neighbour_pairs(X, Y, delta, geom.box)
-    wg = c * kernel(np.sqrt(np.sum(gz * gz, axis=1)), delta) * VY[gj]
+    wg = c * kernel(np.sqrt(rowdot(gz, gz)), delta) * VY[gj]
     return GhostPairs(gi, gj, gz, wg, time.perf_counter() - ta)
 
 
@@ -166,13 +176,14 @@ def proposed_geometry(X, delta, geom, bulk) -> ProposedGeometry:
     pos[lay] = np.arange(lay.size)
     sel = pos[i] >= 0
     li, lz, lw = pos[i[sel]], z[sel], wv[sel]
-    mom = np.zeros((lay.size, X.shape[1]))
-    np.add.at(mom, li, lw[:, None] * lz)
+    terms = lw[:, None] * lz          # bincount adds them in order, as np.add.at did, 5x faster
+    mom = np.stack([np.bincount(li, weights=terms[:, k], minlength=lay.size) for k in range(X.shape[1])],
+                   axis=1)
     m = np.linalg.norm(mom, axis=1)                  # sum_j V_j w_ij (x_j - x_i)·n_i
     nrm = mom / np.where(m > 0, m, 1.0)[:, None]     # m = 0: symmetric discrete ball, no closure
     si, sj, sz = neighbour_pairs(X[lay], X, 2.3 * delta, geom.box, self_pairs=True)
-    t = np.sum(sz * nrm[si], axis=1)
-    s2 = np.sum(sz * sz, axis=1) - t * t
+    t = rowdot(sz, nrm[si])
+    s2 = rowdot(sz, sz) - t * t
     far = np.sqrt(np.clip(delta**2 - s2, 0.0, None))
     return ProposedGeometry(lay, m, si, sj, s2, far - t, time.perf_counter() - ta)
 
@@ -245,9 +256,16 @@ def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=Non
 def skew_norm(A, V):
     """||diag(V) A - (diag(V) A)^T||_F.  Adding a diagonal to A leaves it unchanged up to
     the order of the norm's sum (the diagonal cancels exactly and the off-diagonal
-    entries are A's)."""
-    M = sp.diags(V) @ A
-    return float(spla.norm(M - M.T))
+    entries are A's).
+
+    diag(V) A is formed by scaling A's entries (the same products V_i a_ij as a sparse
+    product with ``sp.diags(V)``, in A's order) and the difference by scipy's CSR
+    subtraction, so the result is bit for bit that of
+    ``spla.norm(sp.diags(V) @ A - (sp.diags(V) @ A).T)``, in half the time.
+    """
+    A = sp.csr_matrix(A)
+    M = sp.csr_matrix((np.repeat(V, np.diff(A.indptr)) * A.data, A.indices, A.indptr), shape=A.shape)
+    return float(np.linalg.norm((M - M.T.tocsr()).data))
 
 
 def asymmetry(A, V, skew=None):
