@@ -6,8 +6,7 @@ pandas, xarray, netCDF4, numba, matplotlib.  With ~140 jobs that is most of the 
 configuration's time.  In a local run (``snakemake -j2``) the Snakefile starts this
 server once: it begins importing those *third-party* libraries while Snakemake parses
 the workflow (:func:`spawn`), and once ``onstart`` knows the run is local it waits on a
-Unix socket (:func:`start`).  It takes jobs as soon as it has what the first jobs
-import, and imports the rest between jobs (:func:`_preload_steps`).  ``python -m nlsph.jobs`` then only connects, hands over its command
+Unix socket (:func:`start`).  ``python -m nlsph.jobs`` then only connects, hands over its command
 line, environment, working directory and its stdout/stderr file descriptors, and
 waits; the server forks a child that runs the job exactly as the fresh process would
 (same ``nlsph.jobs.execute``, output written through the same stderr, exit status
@@ -60,10 +59,6 @@ from .jobclient import ENV, HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_VARS, decode_
 PRELOAD = ("numpy", "scipy.sparse", "scipy.sparse.linalg", "scipy.linalg", "scipy.special",
            "scipy.fft", "scipy.spatial", "scipy.integrate", "scipy.interpolate", "pandas",
            "xarray", "netCDF4", "yaml", "numba", "pyamg", "matplotlib")
-#: what the first jobs of a run (chapter 2's, by priority) import: the server takes jobs
-#: once these are in (with numba's warm-up), about 0.7 s after it starts instead of 1.5 s,
-#: and imports the rest of PRELOAD between jobs (:func:`_preload_steps`)
-FIRST = ("numpy", "scipy.linalg", "pandas", "xarray", "netCDF4", "yaml", "numba")
 _MAX_MSG = 1 << 22
 
 
@@ -131,65 +126,28 @@ def _child(req: dict, fds: list[int], closing) -> None:
             os._exit(code)
 
 
-def _import(name: str) -> None:
+def _preload() -> None:
     import importlib
 
-    try:
-        importlib.import_module(name)
-    except ImportError:
-        pass
-
-
-def _matplotlib() -> None:
+    for name in PRELOAD:
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            pass
     try:
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot  # noqa: F401  (its font cache, too)
-    except ImportError:
-        pass
-
-
-def _backends() -> None:
-    # the backends every figure job saves with (0.14 s a job; backend_pdf imports fontTools)
-    try:
+        # the backends every figure job saves with (0.14 s a job; backend_pdf imports fontTools)
         import matplotlib.backends.backend_agg  # noqa: F401
         import matplotlib.backends.backend_pdf  # noqa: F401
-    except ImportError:
-        pass
-
-
-def _engines() -> None:
-    try:
         import xarray
 
         xarray.backends.list_engines()
     except ImportError:
         pass
-
-
-def _preload_steps() -> tuple[list, list]:
-    """The server's set-up as two lists of steps (callables, each at most ~0.2 s): what
-    it does before it takes a job (:data:`FIRST`, xarray's engines, numba's warm-up),
-    and the rest of :data:`PRELOAD` and matplotlib's backends, done one step at a time
-    while the server has nothing else to do.  A job forked before a step imports that
-    library itself, as a fresh process would; what it computes is the same."""
-    first = [lambda n=n: _import(n) for n in FIRST] + [_engines, _warm_up]
-    rest = [lambda n=n: _import(n) for n in PRELOAD if n not in FIRST and n != "matplotlib"]
-    return first, rest + [_matplotlib, _backends]
-
-
-def _frozen(step) -> None:
-    """Run a set-up step with collections off, then move what it made to the permanent
-    generation (``gc.freeze``): those objects are never traversed by a job's garbage
-    collector, which would otherwise touch (and so copy, after the fork) their pages in
-    every child; collections are off so that no freed holes are left among them."""
-    gc.disable()
-    try:
-        step()
-    finally:
-        gc.freeze()
-        gc.enable()
+    _warm_up()
 
 
 def _warm_up() -> None:
@@ -228,27 +186,23 @@ def _warm_up() -> None:
 def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> None:
     """Accept jobs on ``path`` until ``parent`` exits or nothing happened for ``idle`` s.
 
-    The server takes jobs after the first of its set-up steps (:func:`_preload_steps`)
-    and does the others, one at a time, whenever no job is arriving.
-
-    ``wait``: after the first steps, go on with the others until one line arrives on
-    stdin, and serve only if it is ``serve`` (:func:`spawn`); at end of file (the parent
-    closed the pipe or exited) return without touching ``path``.
+    ``wait``: after the imports, read one line from stdin and serve only if it is
+    ``serve`` (:func:`spawn`); at end of file (the parent closed the pipe or exited)
+    return without touching ``path``.
     """
     for v in THREAD_VARS:
         os.environ[v] = "1"
     os.environ.setdefault(HUGEPAGE_VAR, HUGEPAGE_DEFAULT)    # as in every job's command (common.smk)
-    first, pending = _preload_steps()
-    for step in first:
-        _frozen(step)
-    if wait:                             # the rest of the imports while Snakemake finishes its DAG
-        while True:
-            ready, _, _ = select.select([sys.stdin], [], [], 0.0 if pending else None)
-            if ready:
-                break
-            _frozen(pending.pop(0))
-        if sys.stdin.readline().strip() != "serve":
-            return
+    # What the server imports and warms up is never collected: in the permanent
+    # generation, those objects are not traversed by a job's garbage collector, which
+    # would otherwise touch (and so copy, after the fork) their pages in every child.
+    # Collections are off while importing, so that no freed holes are left in them.
+    gc.disable()
+    _preload()
+    gc.freeze()
+    gc.enable()
+    if wait and sys.stdin.readline().strip() != "serve":
+        return
     with open(f"{path}.pid", "w") as fh:
         fh.write(str(os.getpid()))
     if os.path.exists(path):
@@ -266,9 +220,7 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
     last = time.monotonic()
     try:
         while not stop:
-            readable, _, _ = select.select([listener, *running.values()], [], [], 0.0 if pending else 0.02)
-            if pending and not readable:       # nothing arrived: the next set-up step
-                _frozen(pending.pop(0))
+            readable, _, _ = select.select([listener, *running.values()], [], [], 0.02)
             for s in readable:
                 if s is listener:
                     conn, _ = listener.accept()
