@@ -207,6 +207,21 @@ def test_pipeline_wall_time_block_reports_the_median_and_how_many_runs_met_the_t
     assert rows[0].endswith("| abc1234 | - |") and rows[1].endswith("| abc1234 | AMD EPYC (avx2) |")
 
 
+def test_inline_bench_reads_one_run_of_the_wall_time_table(tmp_path):
+    (tmp_path / "benchmarks").mkdir()
+    pd.DataFrame([
+        {"run": "all-warm", "wall_time_s": 88.04, "wall_times_s": "95.0 84.0 88.04", "job_time_s": 160.0},
+        {"run": "quick-warm", "wall_time_s": 31.0, "wall_times_s": "31.0", "job_time_s": 50.0},
+    ]).to_csv(tmp_path / "benchmarks" / "wall_time.csv", index=False)
+    text = ('<!--v f(bench("all-warm").wall_time_s, ".1f") -->0<!--/v--> s of '
+            '<!--v f(bench("all-warm").job_time_s, ".0f") -->0<!--/v--> s; '
+            '<!--v bench("quick-warm").wall_times_s -->0<!--/v-->')
+    plain = summary.INLINE_RE.sub(lambda m: m["body"], summary.update_blocks(text, tmp_path))
+    assert plain == "88.0 s of 160 s; 31.0"
+    with pytest.raises(ValueError, match="0 rows of run 'all-cold'"):
+        summary.update_blocks('<!--v bench("all-cold").wall_time_s -->0<!--/v-->', tmp_path)
+
+
 def _benchmark_script():
     import importlib.util
 

@@ -427,6 +427,9 @@ class InlineValues(dict):
     ``at(name, query, column="error", row=-1)``
         one cell of that table: ``column`` of the ``row``-th row matching the pandas
         ``query`` (the last level by default);
+    ``bench(run)``
+        the row of ``results/benchmarks/wall_time.csv`` (``make benchmark``) for the
+        run named ``run`` ("all-warm", "quick-cold", ...), as a pandas Series;
     ``record(path)``
         a JSON record kept in the repository (path relative to the directory holding
         ``results``), e.g. ``workflow/notes/slurm-last-run.json``, which ``make
@@ -441,6 +444,7 @@ class InlineValues(dict):
         self._summary = None
         self._nc = {}
         self.update(order=self.order, orders=self.orders, rows=self.rows, nc=self.nc, csv=self.csv, at=self.at,
+                    bench=self.bench,
                     record=self.record, f=_f_inline, seq=_seq,
                     rng=_range, np=np, float=float, int=int, len=len, min=min, max=max, abs=abs,
                     getattr=getattr, sum=sum, sorted=sorted)
@@ -483,6 +487,14 @@ class InlineValues(dict):
 
     def csv(self, name: str) -> pd.DataFrame:
         return pd.read_csv(self.results / "tables" / f"{name}.csv")
+
+    def bench(self, run: str) -> pd.Series:
+        df = pd.read_csv(self.results / "benchmarks" / "wall_time.csv", keep_default_na=False,
+                         dtype={"wall_times_s": str})
+        df = df[df["run"] == run]
+        if len(df) != 1:
+            raise ValueError(f"benchmarks/wall_time.csv has {len(df)} rows of run {run!r}")
+        return df.iloc[0]
 
     def record(self, path: str) -> dict:
         import json
