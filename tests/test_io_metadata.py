@@ -167,6 +167,23 @@ def test_package_versions_of_given_modules():
     assert set(out) == {"python", "numpy"}
 
 
+def test_package_versions_are_importlib_metadatas_and_cached_per_environment(tmp_path, monkeypatch):
+    # the versions come from a cache file keyed by the installed distributions; they must
+    # be importlib.metadata's, and a second process must read them from that file
+    import importlib.metadata as md
+
+    monkeypatch.setenv("NLSPH_CACHE_DIR", str(tmp_path))
+    io._distributions.cache_clear()
+    try:
+        out = io.package_versions(["numpy", "scipy", "xarray"])
+        assert {k: v for k, v in out.items() if k != "python"} == {
+            d: md.version(d) for d in ("numpy", "scipy", "xarray")}
+        (cached,) = tmp_path.glob("distributions-v2-*.json")
+        assert json.loads(cached.read_text())["versions"]["numpy"] == md.version("numpy")
+    finally:
+        io._distributions.cache_clear()
+
+
 def test_code_hash_recorded(tmp_path):
     p = io.write_netcdf(small_dataset(), tmp_path / "h.nc", experiment="h", cfg={},
                         wall_time=0.0, code_hash="0123abcd")
