@@ -299,14 +299,19 @@ def render_block(name: str, results) -> str:
                      "pipeline-wall-time)")
 
 
+def _wall_time_table(results: Path) -> pd.DataFrame:
+    """``benchmarks/wall_time.csv`` as written (empty cells stay "", the repeats' times a string)."""
+    return pd.read_csv(results / "benchmarks" / "wall_time.csv", keep_default_na=False,
+                       dtype={"wall_times_s": str})
+
+
 def _pipeline_wall_time_block(results: Path) -> str:
     """Whole runs timed from the outside by ``make benchmark`` (benchmarks/wall_time.csv),
     each against the target it has, if any: the median of the repeats decides "met", and
     how many of the runs met it is said beside it."""
-    path = results / "benchmarks" / "wall_time.csv"
-    if not path.exists():
+    if not (results / "benchmarks" / "wall_time.csv").exists():
         return "(not measured: run `make benchmark`)\n"
-    df = pd.read_csv(path, keep_default_na=False, dtype={"wall_times_s": str})
+    df = _wall_time_table(results)
     lines = ["| run | config | numba cache | wall time (s), median | range (s) | job time (s) "
              "| of it JIT (s) | jobs | target | commit | CPU |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -489,8 +494,7 @@ class InlineValues(dict):
         return pd.read_csv(self.results / "tables" / f"{name}.csv")
 
     def bench(self, run: str) -> pd.Series:
-        df = pd.read_csv(self.results / "benchmarks" / "wall_time.csv", keep_default_na=False,
-                         dtype={"wall_times_s": str})
+        df = _wall_time_table(self.results)
         df = df[df["run"] == run]
         if len(df) != 1:
             raise ValueError(f"benchmarks/wall_time.csv has {len(df)} rows of run {run!r}")

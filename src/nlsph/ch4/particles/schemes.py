@@ -253,29 +253,38 @@ def assemble(method, X, V, Y, VY, delta, kernel: RadialKernel, c, geom, bulk=Non
     return ParticleOperator(A, t1 - t0, time.perf_counter() - t1 + shared, t_dist, npairs, max_ratio)
 
 
+def _scaled(A, V):
+    """diag(V) A for a CSR matrix A, as A's entries scaled: the same products V_i a_ij as
+    the sparse product ``sp.diags(V) @ A``, in A's order, in a fraction of its time."""
+    return sp.csr_matrix((np.repeat(V, np.diff(A.indptr)) * A.data, A.indices, A.indptr), shape=A.shape)
+
+
+def _skew(M):
+    """||M - M^T||_F by scipy's CSR subtraction."""
+    return float(np.linalg.norm((M - M.T.tocsr()).data))
+
+
 def skew_norm(A, V):
     """||diag(V) A - (diag(V) A)^T||_F.  Adding a diagonal to A leaves it unchanged up to
     the order of the norm's sum (the diagonal cancels exactly and the off-diagonal
     entries are A's).
 
-    diag(V) A is formed by scaling A's entries (the same products V_i a_ij as a sparse
-    product with ``sp.diags(V)``, in A's order) and the difference by scipy's CSR
-    subtraction, so the result is bit for bit that of
-    ``spla.norm(sp.diags(V) @ A - (sp.diags(V) @ A).T)``, in half the time.
+    Bit for bit ``spla.norm(sp.diags(V) @ A - (sp.diags(V) @ A).T)`` (:func:`_scaled`), in
+    half the time.
     """
-    A = sp.csr_matrix(A)
-    M = sp.csr_matrix((np.repeat(V, np.diff(A.indptr)) * A.data, A.indices, A.indptr), shape=A.shape)
-    return float(np.linalg.norm((M - M.T.tocsr()).data))
+    return _skew(_scaled(sp.csr_matrix(A), V))
 
 
 def asymmetry(A, V, skew=None):
     """||diag(V) A - (diag(V) A)^T||_F / ||diag(V) A||_F (0 for a V-weighted symmetric operator).
 
-    ``skew``: the numerator when known, e.g. ``skew_norm(B, V)`` for A = B + a diagonal."""
-    num = skew_norm(A, V) if skew is None else skew
+    ``skew``: the numerator when known, e.g. ``skew_norm(B, V)`` for A = B + a diagonal.
+    diag(V) A is formed once for both norms."""
     A = A.tocsr()
     A.sum_duplicates()          # canonical: the entries of diag(V) A are V_i a_ij, in A's order
-    return float(num / np.linalg.norm(np.repeat(V, np.diff(A.indptr)) * A.data))
+    M = _scaled(A, V)
+    num = _skew(M) if skew is None else skew
+    return float(num / np.linalg.norm(M.data))
 
 
 def solve_direct(A, f):
