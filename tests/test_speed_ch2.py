@@ -235,3 +235,24 @@ def test_model2_update_reads_only_what_the_windows_reach(scheme, R):
     assert ca == cb
     assert np.all(np.isfinite(a))
     assert np.abs(a - b).max() <= 1e-15 * np.abs(b).max()
+
+
+@pytest.mark.parametrize("n", [3, 4, 9, 64])
+def test_no_second_neighbour_sees_every_pair(n):
+    # the three-point path is taken only if no particle, the first and last included (whose
+    # second neighbours are periodic copies), has a second neighbour within R (1 + TIE):
+    # each pair (m - 2, m), m = n .. 2n + 1, is moved to within R in turn, to exactly R
+    # (inside) and to just past the cutoff (outside)
+    from nlsph.ch2.schemes import _no_second_neighbour, cutoff
+
+    R = 1.5
+    x = np.arange(n, dtype=float)
+    xe = np.concatenate([x - n, x, x + n])
+    assert _no_second_neighbour(xe, n, R)
+    assert not _no_second_neighbour(xe, n, 2.0)
+    for m in range(n, 2 * n + 2):
+        for gap, far in ((R, False), (cutoff(R), False), (cutoff(R) * (1 + 1e-12), True)):
+            ye = xe.copy()
+            ye[m - 2] = ye[m] - gap
+            ye[m - 1] = ye[m] - gap / 2
+            assert _no_second_neighbour(ye, n, R) == far, (m, gap)
