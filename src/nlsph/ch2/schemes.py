@@ -444,21 +444,6 @@ M2_BLOCK = 64     # particles per block of the rank-by-rank Model II sums (_mode
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _pair_terms(x0, x1, u0, u1, c0h, c1h, s0h, s1h, R, c0, c2, b1, PF, PD, PA, PB, PQ):
-    # the pair terms of (x0[q], x1[q]) (views: an index from 0 keeps the loads contiguous)
-    for q in range(x0.size):
-        dx = x1[q] - x0[q]
-        sm = s0h[q] * c1h[q] + c0h[q] * s1h[q]          # sin of the midpoint
-        bm = b1 * sm
-        chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
-        PF[q] = antisym_cdf(abs(dx), R)
-        PD[q] = dx
-        PA[q] = chm * (u0[q] + u1[q])
-        PB[q] = bm
-        PQ[q] = (u1[q] - u0[q]) / dx
-
-
-@numba.njit(cache=True, fastmath=FAST, error_model="numpy")
 def _model2_pairs(xe, ue, che, she, r, lo, hi, valid_lo, valid_hi, R, c0, c2, b1, PF, PD, PA, PB, PQ):
     # What the terms of the pair (p, p + r) share between its two particles, for p in
     # [lo, hi): d = x_{p+r} - x_p, F(|d|), c_hat_m (u_p + u_{p+r}), b_m and the divided
@@ -470,13 +455,27 @@ def _model2_pairs(xe, ue, che, she, r, lo, hi, valid_lo, valid_hi, R, c0, c2, b1
     # under nnan/ninf the compiler may assume no lane holds a NaN or infinity.  (The
     # compiled selects keep such lanes out of the sums anyway: the test that fills those
     # entries with NaN passes without the zeros too.)
+    # Whole arrays with unsigned indices, no views: 13 views and 10 slice assignments per
+    # call cost about 250 ns (their reference counts), and a step makes two calls per
+    # pass; the loop is as contiguous (unsigned: no wrap-around test) and vectorises.
     v0, v1 = max(lo, valid_lo), max(min(hi, valid_hi - r + 1), max(lo, valid_lo))
-    _pair_terms(xe[v0:v1], xe[v0 + r:v1 + r], ue[v0:v1], ue[v0 + r:v1 + r], che[v0:v1], che[v0 + r:v1 + r],
-                she[v0:v1], she[v0 + r:v1 + r], R, c0, c2, b1,
-                PF[v0:v1], PD[v0:v1], PA[v0:v1], PB[v0:v1], PQ[v0:v1])
-    for P in (PF, PD, PA, PB, PQ):
-        P[lo:v0] = 0.0
-        P[v1:hi] = 0.0
+    ur = np.uint64(r)
+    for k in range(np.uint64(v0), np.uint64(v1)):
+        q = np.uint64(k)
+        p = q + ur
+        dx = xe[p] - xe[q]
+        sm = she[q] * che[p] + che[q] * she[p]          # sin of the midpoint
+        bm = b1 * sm
+        chm = c0 + c2 * (1.0 - 2.0 * sm * sm) - bm
+        PF[q] = antisym_cdf(abs(dx), R)
+        PD[q] = dx
+        PA[q] = chm * (ue[q] + ue[p])
+        PB[q] = bm
+        PQ[q] = (ue[p] - ue[q]) / dx
+    for k in range(lo, v0):
+        PF[k] = PD[k] = PA[k] = PB[k] = PQ[k] = 0.0
+    for k in range(v1, hi):
+        PF[k] = PD[k] = PA[k] = PB[k] = PQ[k] = 0.0
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -487,38 +486,44 @@ def _add_terms(act, W, ta, tq, td, a, d, e):
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
-def _model2_ranks(r, FR, with_b, Kr, Kl, F0, Fl0,
-                  Fa, Da, Aa, Ba, Qa, Fla, Dla, Ala, Bla, Qla,
-                  Fb, Db, Ab, Bb, Qb, Flb, Dlb, Alb, Blb, Qlb, A, B, D, Nn):
+def _model2_ranks(r, FR, with_b, j0, cnt, a, u, Kr, Kl, PF_, PF0, PD0, PA0, PB0, PQ0,
+                  PF1, PD1, PA1, PB1, PQ1, A, B, D, Nn):
     # Add the terms of the neighbours of ranks r and r + 1, right then left for each rank,
-    # of every particle j that has them (rank <= r_j, l_j): W = s (F(d_k) - F(d_{k-1})),
-    # with F(d_k) := F(R) for the farthest (k = r_j or l_j).  A loop over the particles
-    # with unit-stride loads and selects for the masks: it vectorises, and each
-    # particle's sums are still added one term at a time in a fixed order (see FAST),
-    # just across particles at once.  All arrays are views starting at the block's first
-    # particle j: the pair terms of (j, j + k) (Fa, Da, ... for k = r; Fb, ... for r + 1)
-    # and of (j - k, j) (Fla, ...; Flb, ...), and F of the pairs of rank r - 1 (F0, Fl0).
-    # (Indices j0 + q into whole arrays kept LLVM from proving the loads contiguous: 2x
-    # slower.)  The loop is bound by its loads and stores: two ranks per pass halve the
-    # accumulators' traffic, and F(d_{k-1}) is the previous rank's pair F.
+    # of the cnt particles j = j0, j0 + 1, ... that have them (rank <= r_j, l_j):
+    # W = s (F(d_k) - F(d_{k-1})), with F(d_k) := F(R) for the farthest (k = r_j or l_j).
+    # A loop over the particles with unit-stride loads and selects for the masks: it
+    # vectorises, and each particle's sums are still added one term at a time in a fixed
+    # order (see FAST), just across particles at once.  The pair terms of (j, j + k) are
+    # at a + t (PF0, PD0, ... for k = r; PF1, ... for r + 1), those of (j - k, j) at
+    # u + t - (k - r), and F of the pairs of rank r - 1 in PF_ (t = j - j0).  Whole
+    # arrays with unsigned indices: views of them cost their reference counts at every
+    # call, and signed indices a wrap-around test that keeps LLVM from proving the loads
+    # contiguous (2x slower).  The loop is bound by its loads and stores: two ranks per
+    # pass halve the accumulators' traffic (four per pass were slower: 16 ymm registers),
+    # and F(d_{k-1}) is the previous rank's pair F.
     s = r + 1
-    for q in range(Kr.size):
+    one = np.uint64(1)
+    for t in range(cnt):
+        q = np.uint64(j0 + t)
+        ra = np.uint64(a + t)
+        la = np.uint64(u + t)
+        lb = la - one
         kr = Kr[q]
         kl = Kl[q]
-        W = (FR if r == kr else Fa[q]) - F0[q]              # rank r, right
-        V = -((FR if r == kl else Fla[q]) - Fl0[q])         # rank r, left
-        W2 = (FR if s == kr else Fb[q]) - Fa[q]             # rank r + 1
-        V2 = -((FR if s == kl else Flb[q]) - Fla[q])
-        a, d, e = _add_terms(r <= kr, W, Aa[q], Qa[q], Da[q], A[q], D[q], Nn[q])
+        W = (FR if r == kr else PF0[ra]) - PF_[ra]              # rank r, right
+        V = -((FR if r == kl else PF0[la]) - PF_[la + one])     # rank r, left
+        W2 = (FR if s == kr else PF1[ra]) - PF0[ra]             # rank r + 1
+        V2 = -((FR if s == kl else PF1[lb]) - PF0[la])
+        x, d, e = _add_terms(r <= kr, W, PA0[ra], PQ0[ra], PD0[ra], A[q], D[q], Nn[q])
         # x_{j-k} - x_j = -(x_j - x_{j-k})
-        a, d, e = _add_terms(r <= kl, V, Ala[q], Qla[q], -Dla[q], a, d, e)
-        a, d, e = _add_terms(s <= kr, W2, Ab[q], Qb[q], Db[q], a, d, e)
-        A[q], D[q], Nn[q] = _add_terms(s <= kl, V2, Alb[q], Qlb[q], -Dlb[q], a, d, e)
+        x, d, e = _add_terms(r <= kl, V, PA0[la], PQ0[la], -PD0[la], x, d, e)
+        x, d, e = _add_terms(s <= kr, W2, PA1[ra], PQ1[ra], PD1[ra], x, d, e)
+        A[q], D[q], Nn[q] = _add_terms(s <= kl, V2, PA1[lb], PQ1[lb], -PD1[lb], x, d, e)
         if with_b:
-            b = B[q] + (Ba[q] * W if r <= kr else 0.0)
-            b += Bla[q] * V if r <= kl else 0.0
-            b += Bb[q] * W2 if s <= kr else 0.0
-            B[q] = b + (Blb[q] * V2 if s <= kl else 0.0)
+            b = B[q] + (PB0[ra] * W if r <= kr else 0.0)
+            b += PB0[la] * V if r <= kl else 0.0
+            b += PB1[ra] * W2 if s <= kr else 0.0
+            B[q] = b + (PB1[lb] * V2 if s <= kl else 0.0)
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
@@ -626,20 +631,15 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
                           PF0, PD0, PA0, PB0, PQ0)
             _model2_pairs(xe, ue, che, she, r + 1, lo, n + j1, valid_lo, valid_hi, R, c0, c2, b1,
                           PF1, PD1, PA1, PB1, PQ1)
-            a, z = n + j0, n + j1                   # pairs (j, j + k) at a..z, (j - k, j) at a - k..z - k
-            u, w = a - r, z - r
-            _model2_ranks(r, FR, with_b, Kr[j0:j1], Kl[j0:j1], PF_[a:z], PF_[u + 1:w + 1],
-                          PF0[a:z], PD0[a:z], PA0[a:z], PB0[a:z], PQ0[a:z],
-                          PF0[u:w], PD0[u:w], PA0[u:w], PB0[u:w], PQ0[u:w],
-                          PF1[a:z], PD1[a:z], PA1[a:z], PB1[a:z], PQ1[a:z],
-                          PF1[u - 1:w - 1], PD1[u - 1:w - 1], PA1[u - 1:w - 1], PB1[u - 1:w - 1],
-                          PQ1[u - 1:w - 1], A[j0:j1], B[j0:j1], D[j0:j1], Nn[j0:j1])
+            a = n + j0                              # pairs (j, j + k) from a, (j - k, j) from a - k
+            _model2_ranks(r, FR, with_b, j0, j1 - j0, a, a - r, Kr, Kl, PF_,
+                          PF0, PD0, PA0, PB0, PQ0, PF1, PD1, PA1, PB1, PQ1, A, B, D, Nn)
             b = e
         PF_, PF1 = PF1, PF_                         # rank r + 1's F: the next pass's F(d_{k-1})
     for j in range(n):
-        m = n + j
+        m = np.uint64(n + j)
         uj = ue[m]
-        reach = max(xe[m + Kr[j]] - xe[m], xe[m] - xe[m - Kl[j]])
+        reach = max(xe[m + np.uint64(Kr[j])] - xe[m], xe[m] - xe[m - np.uint64(Kl[j])])
         visc = mu * max(R, max(0.0, reach))         # mu max{delta_bar, x_j - x_{j-l}, x_{j+r} - x_j}
         if scheme == 1:
             op = b1 * cx[j] * uj + (A[j] - visc * D[j]) / Nn[j]
