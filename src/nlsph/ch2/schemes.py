@@ -480,9 +480,14 @@ def _model2_pairs(xe, ue, che, she, r, lo, hi, valid_lo, valid_hi, R, c0, c2, b1
 
 @numba.njit(cache=True, error_model="numpy")
 def _add_terms(act, W, ta, tq, td, a, d, e):
-    # the sums A, D, N plus one neighbour's terms with weight W, if it counts (act)
-    return (a + (ta * W if act else 0.0), d + (tq * W if act else 0.0),
-            e + (td * W if act else 0.0))
+    # the sums A, D, N plus one neighbour's terms with weight W, if it counts (act).  The
+    # weight is selected, not each product: with `ta * W if act else 0.0` LLVM sank the
+    # loads of ta, tq, td into the selects and made them masked loads (vmaskmovpd), and
+    # the rank loop took 162 instructions per four particles instead of 102 (2.34 -> 1.88 ns
+    # per interaction).  The same sums: a + ta * 0.0 = a for every a a sum from +0 can
+    # take (never -0), with ta finite (the pair terms beyond the windows are zeros).
+    w = W if act else 0.0
+    return a + ta * w, d + tq * w, e + td * w
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
@@ -520,10 +525,10 @@ def _model2_ranks(r, FR, with_b, j0, cnt, a, u, Kr, Kl, PF_, PF0, PD0, PA0, PB0,
         x, d, e = _add_terms(s <= kr, W2, PA1[ra], PQ1[ra], PD1[ra], x, d, e)
         A[q], D[q], Nn[q] = _add_terms(s <= kl, V2, PA1[lb], PQ1[lb], -PD1[lb], x, d, e)
         if with_b:
-            b = B[q] + (PB0[ra] * W if r <= kr else 0.0)
-            b += PB0[la] * V if r <= kl else 0.0
-            b += PB1[ra] * W2 if s <= kr else 0.0
-            B[q] = b + (PB1[lb] * V2 if s <= kl else 0.0)
+            b = B[q] + PB0[ra] * (W if r <= kr else 0.0)
+            b += PB0[la] * (V if r <= kl else 0.0)
+            b += PB1[ra] * (W2 if s <= kr else 0.0)
+            B[q] = b + PB1[lb] * (V2 if s <= kl else 0.0)
 
 
 @numba.njit(cache=True, fastmath=FAST, error_model="numpy")
@@ -632,8 +637,14 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
             _model2_pairs(xe, ue, che, she, r + 1, lo, n + j1, valid_lo, valid_hi, R, c0, c2, b1,
                           PF1, PD1, PA1, PB1, PQ1)
             a = n + j0                              # pairs (j, j + k) from a, (j - k, j) from a - k
-            _model2_ranks(r, FR, with_b, j0, j1 - j0, a, a - r, Kr, Kl, PF_,
-                          PF0, PD0, PA0, PB0, PQ0, PF1, PD1, PA1, PB1, PQ1, A, B, D, Nn)
+            # with_b as a literal: one loop each (numba specialises on a literal bool), so
+            # that scheme 1's loop carries no masked B terms (1.88 -> 1.71 ns)
+            if with_b:
+                _model2_ranks(r, FR, True, j0, j1 - j0, a, a - r, Kr, Kl, PF_,
+                              PF0, PD0, PA0, PB0, PQ0, PF1, PD1, PA1, PB1, PQ1, A, B, D, Nn)
+            else:
+                _model2_ranks(r, FR, False, j0, j1 - j0, a, a - r, Kr, Kl, PF_,
+                              PF0, PD0, PA0, PB0, PQ0, PF1, PD1, PA1, PB1, PQ1, A, B, D, Nn)
             b = e
         PF_, PF1 = PF1, PF_                         # rank r + 1's F: the next pass's F(d_{k-1})
     for j in range(n):
