@@ -312,15 +312,16 @@ def _window(xe, m, n, xj, R, lo, hi):
 
     lo: smallest index with xj - xe[lo] <= R (1 + TIE), hi: largest with -(xj - xe[hi]) <= R (1 + TIE),
     each at most n - 1 entries from m (the cap k < n - 1 of ``model1_weights``).  The
-    particles are ordered, so both only move up from particle to particle."""
+    particles are ordered, so both only move up from particle to particle.  (Unsigned
+    loads: no wrap-around test; 5 % of a Model I step at sqrt(h).)"""
     Rc = cutoff(R)
     lo = max(lo, m - (n - 1))
-    while lo < m and not xj - xe[lo] <= Rc:
+    while lo < m and not xj - xe[np.uint64(lo)] <= Rc:
         lo += 1
-    while lo > m - (n - 1) and xj - xe[lo - 1] <= Rc:
+    while lo > m - (n - 1) and xj - xe[np.uint64(lo - 1)] <= Rc:
         lo -= 1
     hi = max(hi, m)
-    while hi < m + (n - 1) and -(xj - xe[hi + 1]) <= Rc:
+    while hi < m + (n - 1) and -(xj - xe[np.uint64(hi + 1)]) <= Rc:
         hi += 1
     return lo, hi
 
@@ -407,7 +408,8 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
     for j in range(n):
         m = n + j
         s = 1 if side[j] == 0 else -1          # side 0: c_hat > 0, upwind neighbours on the left
-        uj, bj, chj, xj = ue[m], be[m], che[m], xe[m]
+        mu_ = np.uint64(m)                     # unsigned loads, as in _window
+        uj, bj, chj, xj = ue[mu_], be[mu_], che[mu_], xe[mu_]
         lo, hi = _window(xe, m, n, xj, R, lo, hi)
         L = max(m - lo if s == 1 else hi - m, 1)
         a, b = (m - L + 1, m) if s == 1 else (m + 1, m + L)
@@ -424,9 +426,10 @@ def _model1_update(xe, ue, cx, be, che, R, code, scheme, dt, f, side, un):
                 acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 1, 1, buf)
             else:
                 acc = _model1_inner(xe, ue, be, che, a, b, s, xj, uj, bj, chj, R, 1, 2, buf)
-        i = m - s * L                          # the farthest: P(d_L) := P(R) = 1
+        i = np.uint64(m - s * L)               # the farthest: P(d_L) := P(R) = 1
         d = s * (xj - xe[i])
-        Pp = moment_cdf(s * (xj - xe[i + s]), R, code) if L > 1 else 0.0      # P(d_0) = 0
+        ip = np.uint64(m - s * (L - 1))        # the next closer one (i + s)
+        Pp = moment_cdf(s * (xj - xe[ip]), R, code) if L > 1 else 0.0      # P(d_0) = 0
         Wk = (1.0 - Pp) / d
         if scheme == 1:
             acc += (chj * uj - che[i] * ue[i]) * Wk
