@@ -207,6 +207,26 @@ def test_pipeline_wall_time_block_reports_the_median_and_how_many_runs_met_the_t
     assert rows[0].endswith("| abc1234 | - |") and rows[1].endswith("| abc1234 | AMD EPYC (avx2) |")
 
 
+def test_ch2_interactions_block_takes_the_finest_N_and_the_slower_scheme(tmp_path):
+    assert "not computed" in summary.render_block("ch2-interactions", tmp_path)
+    (tmp_path / "benchmarks").mkdir()
+    rows = []
+    for exp, path, ns in (("model1_fixed", None, (3.0, 1.2, 1.3)), ("model2_ac", "sqrt_h", (4.0, 1.9, 2.1)),
+                          ("model2_ac", "4h", (6.0, 3.5, 3.6)), ("model1_ac", "h2", (12.0, 9.5, 9.9)),
+                          ("stress_cfl", None, (1.0, 1.0, 1.0))):
+        for N, scheme, v in ((320, 1, ns[0]), (640, 1, ns[1]), (640, 2, ns[2])):
+            rows.append({"experiment": exp, "scheme": scheme, "N": N, "interactions": 3 * N * 10,
+                         "ns_per_interaction": v, "n_steps": 10, "path": path})
+    pd.DataFrame(rows).to_csv(tmp_path / "benchmarks" / "ch2.csv", index=False)
+    out = summary.render_block("ch2-interactions", tmp_path).splitlines()[2:]
+    assert out == [
+        "| Model I | (2.10) / (2.12) | fixed horizon | 640 | 3.0 | 1.20 / 1.30 | ≤ 2 ns: met |",
+        "| Model II | (2.21) / (2.23) | δ = √h | 640 | 3.0 | 1.90 / 2.10 | ≤ 2 ns: not met |",
+        "| Model II | (2.21) / (2.23) | δ = 4h | 640 | 3.0 | 3.50 / 3.60 |  |",
+        "| Model I | (2.10) / (2.12) | δ = h² | 640 | 3.0 | 9.50 / 9.90 | ≤ 10 ns: met |",
+    ]
+
+
 def test_inline_bench_reads_one_run_of_the_wall_time_table(tmp_path):
     (tmp_path / "benchmarks").mkdir()
     pd.DataFrame([

@@ -256,7 +256,9 @@ def render_block(name: str, results) -> str:
     name : str
         ``results-at-a-glance`` (:func:`at_a_glance` of ``summary.csv``),
         ``series-<experiment>`` (that experiment's rows of the summary) or
-        ``wall-times`` (wall time of every experiment, from the result files).
+        ``wall-times`` (wall time of every experiment, from the result files),
+        ``ch2-interactions`` (chapter 2's ns per interaction against issue 9's targets)
+        and the other blocks listed in the error below.
     results : path
         The results directory (``summary.csv`` is built if absent).
 
@@ -294,9 +296,11 @@ def render_block(name: str, results) -> str:
         return _job_times_block(results)
     if name == "pipeline-wall-time":
         return _pipeline_wall_time_block(results)
+    if name == "ch2-interactions":
+        return _ch2_interactions_block(results)
     raise ValueError(f"unknown README block {name!r} (known: results-at-a-glance, "
                      "series-<experiment>, wall-times, time-to-error, stability, job-times, "
-                     "pipeline-wall-time)")
+                     "pipeline-wall-time, ch2-interactions)")
 
 
 def _wall_time_table(results: Path) -> pd.DataFrame:
@@ -331,6 +335,39 @@ def _pipeline_wall_time_block(results: Path) -> str:
         cpu = getattr(r, "cpu", "") or "-"        # rows written before the CPU was recorded: none
         lines.append(f"| {r.run} | `{r.config}` {r.targets} | {r.numba_cache} | {float(r.wall_time_s):.1f} "
                      f"| {span} | {float(r.job_time_s):.1f} | {jit} | {r.jobs} | {target} | {commit} | {cpu} |")
+    return "\n".join(lines) + "\n"
+
+
+#: issue 9's chapter-2 targets per path (ns per particle-neighbour interaction per step):
+#: <= 2 on the paths with many neighbours, <= 10 on delta = h^2; none on delta = 4h
+CH2_TARGET_NS = {"fixed": 2.0, "sqrt_h": 2.0, "h2": 10.0}
+_CH2_MODELS = {"model1_fixed": ("I", "(2.10) / (2.12)"), "model1_ac": ("I", "(2.10) / (2.12)"),
+               "model2_fixed": ("II", "(2.21) / (2.23)"), "model2_ac": ("II", "(2.21) / (2.23)")}
+_CH2_PATHS = {"fixed": "fixed horizon", "4h": "δ = 4h", "sqrt_h": "δ = √h", "h2": "δ = h²"}
+
+
+def _ch2_interactions_block(results: Path) -> str:
+    """Cost per particle-neighbour interaction of the chapter-2 experiments at their finest
+    N (benchmarks/ch2.csv, measured inside the archived jobs), against issue 9's targets."""
+    path = results / "benchmarks" / "ch2.csv"
+    if not path.exists():
+        return "(ch2.csv not computed)\n"
+    df = pd.read_csv(path)
+    df = df[df["experiment"].isin(list(_CH2_MODELS))].copy()
+    df["path"] = df["path"].fillna("fixed") if "path" in df else "fixed"
+    lines = ["| model | schemes | path | N | interactions per particle per step "
+             "| ns per interaction | target |", "|---|---|---|---|---|---|---|"]
+    for (exp, p), g in df.groupby(["experiment", "path"], sort=False):
+        fine = g[g["N"] == g["N"].max()].sort_values("scheme")
+        model, schemes = _CH2_MODELS[exp]
+        N = int(fine["N"].iloc[0])
+        per = float(fine["interactions"].iloc[0]) / (N * float(fine["n_steps"].iloc[0]))
+        ns = " / ".join(f"{v:.2f}" for v in fine["ns_per_interaction"])
+        t = CH2_TARGET_NS.get(p)
+        target = "" if t is None else \
+            f"≤ {t:g} ns: {'met' if fine['ns_per_interaction'].max() <= t else 'not met'}"
+        label = _CH2_PATHS.get(p, p)
+        lines.append(f"| Model {model} | {schemes} | {label} | {N} | {per:.1f} | {ns} | {target} |")
     return "\n".join(lines) + "\n"
 
 
