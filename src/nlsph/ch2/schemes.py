@@ -338,7 +338,7 @@ def _no_second_neighbour(xe, n, R):
     far = True
     for j in range(n):
         # unsigned indices (no wrap-around test) and `&` (no branch), so that the loop
-        # vectorises: 1.7 -> 0.2 ns per particle, a tenth of Model I's step at delta = h^2
+        # vectorises: 1.7 -> 0.2 ns per particle, a sixth of Model I's step at delta = h^2
         m = np.uint64(n + j)
         xj = xe[m]
         far &= (not xj - xe[m - np.uint64(2)] <= Rc) & (not -(xj - xe[m + np.uint64(2)]) <= Rc)
@@ -487,8 +487,9 @@ def _add_terms(act, W, ta, tq, td, a, d, e):
     # weight is selected, not each product: with `ta * W if act else 0.0` LLVM sank the
     # loads of ta, tq, td into the selects and made them masked loads (vmaskmovpd), and
     # the rank loop took 162 instructions per four particles instead of 102 (2.34 -> 1.88 ns
-    # per interaction).  The same sums: a + ta * 0.0 = a for every a a sum from +0 can
-    # take (never -0), with ta finite (the pair terms beyond the windows are zeros).
+    # per interaction).  The same sums: a + ta * 0.0 = a for every value that a sum
+    # started at +0 can take (never -0), with ta finite (the pair terms beyond the windows
+    # are zeros).
     w = W if act else 0.0
     return a + ta * w, d + tq * w, e + td * w
 
@@ -556,7 +557,8 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     that form (there: the inner right neighbours near to far, the inner left ones far to
     near, then the two farthest; results moved by about 1e-13 relative, the particle
     errors by up to 2.5e-13): at delta = 0.2, N = 1280, T = 1,
-    3.3 -> 1.9 ns per interaction per step (notes/speed.md section 9).  The entries of
+    3.3 -> 1.9 ns per interaction per step (notes/speed.md section 9), 1.7-1.8 ns since
+    the loops take whole arrays and plain loads (section 19).  The entries of
     xe, ue, che, she the windows reach are read; the others (periodic copies simulate()
     does not fill) never enter a sum (tested with NaN there).
     """
