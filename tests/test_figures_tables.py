@@ -550,3 +550,21 @@ def test_save_writes_the_png_of_a_tight_savefig_and_a_pdf_page_holding_its_drawi
     assert np.allclose([float(media[1]), float(media[2])], [72 * box.width, 72 * box.height], atol=0.01)
     margins = [own.x0 - box.x0, own.y0 - box.y0, box.x1 - own.x1, box.y1 - own.y1]
     assert min(margins) >= pad / 2, margins
+
+
+def test_work_precision_figure_tells_every_method_apart():
+    # chapter 2 has 16 methods against an 8-colour cycle: beyond it, markers and line
+    # styles change, so that no two methods share a colour, a marker and a line style
+    from nlsph.workprecision_figures import work_precision
+
+    n, levels = 17, 3
+    t = np.tile(np.logspace(-3, -1, levels), (n, 1))
+    ds = xr.Dataset({k: (("method", "level"), v) for k, v in
+                     {"error": 1 / t, "time_s": t, "time_spread_s": 0.1 * t,
+                      "baseline_time_s": np.full((n, levels), np.nan)}.items()},
+                    coords={"method": [f"m{k}" for k in range(n)], "level": np.arange(levels)})
+    handles, labels = work_precision(ds).axes[0].get_legend_handles_labels()
+    data = {lab: h.lines[0] for h, lab in zip(handles, labels)}        # errorbar: the data line
+    looks = {(ln.get_color(), ln.get_marker(), str(ln.get_linestyle())) for ln in data.values()}
+    assert len(data) == n and len(looks) == n
+    assert (data["m0"].get_marker(), data["m0"].get_linestyle()) == ("o", "-")   # the first 8 as before

@@ -13,14 +13,17 @@ def work_precision(ds):
     the baseline implementation of the same levels dashed in the same colour."""
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    # past the colour cycle (chapter 2 has 16 methods), the next round of colours gets
+    # other markers and line styles, so that no two methods look the same
+    markers, styles = ("o", "s", "^", "v"), ("-", ":", "-.", (0, (1, 3)))
     for k, m in enumerate(ds.method.values):
         s = ds.isel(method=k)
         ok = np.isfinite(s.error.values) & np.isfinite(s.time_s.values)
         if not ok.any():
             continue
-        c = colors[k % len(colors)]
+        c, r = colors[k % len(colors)], (k // len(colors)) % len(markers)
         ax.errorbar(s.time_s.values[ok], s.error.values[ok], xerr=0.5 * s.time_spread_s.values[ok],
-                    marker="o", ms=3, color=c, label=str(m))
+                    marker=markers[r], ls=styles[r], ms=3, color=c, label=str(m))
         b = ok & np.isfinite(s.baseline_time_s.values)
         if b.any():
             ax.loglog(s.baseline_time_s.values[b], s.error.values[b], ls="--", marker="x", ms=3, color=c,
