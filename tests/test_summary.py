@@ -215,7 +215,8 @@ def test_ch2_interactions_block_takes_the_finest_N_and_the_slower_scheme(tmp_pat
                           ("model2_ac", "4h", (6.0, 3.5, 3.6)), ("model1_ac", "h2", (12.0, 9.5, 9.9)),
                           ("stress_cfl", None, (1.0, 1.0, 1.0))):
         for N, scheme, v in ((320, 1, ns[0]), (640, 1, ns[1]), (640, 2, ns[2])):
-            rows.append({"experiment": exp, "scheme": scheme, "N": N, "interactions": 3 * N * 10,
+            rows.append({"experiment": exp, "model": "II" if "model2" in exp else "I",
+                         "scheme": scheme, "N": N, "interactions": 3 * N * 10,
                          "ns_per_interaction": v, "n_steps": 10, "path": path})
     pd.DataFrame(rows).to_csv(tmp_path / "benchmarks" / "ch2.csv", index=False)
     out = summary.render_block("ch2-interactions", tmp_path).splitlines()[2:]

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .ch2.labels import EQUATIONS
 from .rates import lsq_order
 from .review import series_columns, series_label
 
@@ -255,10 +256,10 @@ def render_block(name: str, results) -> str:
     ----------
     name : str
         ``results-at-a-glance`` (:func:`at_a_glance` of ``summary.csv``),
-        ``series-<experiment>`` (that experiment's rows of the summary) or
+        ``series-<experiment>`` (that experiment's rows of the summary),
         ``wall-times`` (wall time of every experiment, from the result files),
-        ``ch2-interactions`` (chapter 2's ns per interaction against issue 9's targets)
-        and the other blocks listed in the error below.
+        ``ch2-interactions`` (chapter 2's ns per interaction against issue 9's targets),
+        or one of the other blocks that the error below lists.
     results : path
         The results directory (``summary.csv`` is built if absent).
 
@@ -341,8 +342,7 @@ def _pipeline_wall_time_block(results: Path) -> str:
 #: issue 9's chapter-2 targets per path (ns per particle-neighbour interaction per step):
 #: <= 2 on the paths with many neighbours, <= 10 on delta = h^2; none on delta = 4h
 CH2_TARGET_NS = {"fixed": 2.0, "sqrt_h": 2.0, "h2": 10.0}
-_CH2_MODELS = {"model1_fixed": ("I", "(2.10) / (2.12)"), "model1_ac": ("I", "(2.10) / (2.12)"),
-               "model2_fixed": ("II", "(2.21) / (2.23)"), "model2_ac": ("II", "(2.21) / (2.23)")}
+_CH2_EXPERIMENTS = ("model1_fixed", "model1_ac", "model2_fixed", "model2_ac")
 _CH2_PATHS = {"fixed": "fixed horizon", "4h": "δ = 4h", "sqrt_h": "δ = √h", "h2": "δ = h²"}
 
 
@@ -353,21 +353,22 @@ def _ch2_interactions_block(results: Path) -> str:
     if not path.exists():
         return "(ch2.csv not computed)\n"
     df = pd.read_csv(path)
-    df = df[df["experiment"].isin(list(_CH2_MODELS))].copy()
+    df = df[df["experiment"].isin(_CH2_EXPERIMENTS)].copy()
     df["path"] = df["path"].fillna("fixed") if "path" in df else "fixed"
     lines = ["| model | schemes | path | N | interactions per particle per step "
              "| ns per interaction | target |", "|---|---|---|---|---|---|---|"]
     for (exp, p), g in df.groupby(["experiment", "path"], sort=False):
         fine = g[g["N"] == g["N"].max()].sort_values("scheme")
-        model, schemes = _CH2_MODELS[exp]
+        model = fine["model"].iloc[0]
+        schemes = " / ".join(EQUATIONS[(model, int(k))] for k in fine["scheme"])
         N = int(fine["N"].iloc[0])
         per = float(fine["interactions"].iloc[0]) / (N * float(fine["n_steps"].iloc[0]))
         ns = " / ".join(f"{v:.2f}" for v in fine["ns_per_interaction"])
         t = CH2_TARGET_NS.get(p)
         target = "" if t is None else \
             f"≤ {t:g} ns: {'met' if fine['ns_per_interaction'].max() <= t else 'not met'}"
-        label = _CH2_PATHS.get(p, p)
-        lines.append(f"| Model {model} | {schemes} | {label} | {N} | {per:.1f} | {ns} | {target} |")
+        lines.append(f"| Model {model} | {schemes} | {_CH2_PATHS.get(p, p)} | {N} | {per:.1f} | {ns} "
+                     f"| {target} |")
     return "\n".join(lines) + "\n"
 
 

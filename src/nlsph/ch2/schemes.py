@@ -463,8 +463,7 @@ def _model2_pairs(xe, ue, che, she, r, lo, hi, valid_lo, valid_hi, R, c0, c2, b1
     # pass; the loop is as contiguous (unsigned: no wrap-around test) and vectorises.
     v0, v1 = max(lo, valid_lo), max(min(hi, valid_hi - r + 1), max(lo, valid_lo))
     ur = np.uint64(r)
-    for k in range(np.uint64(v0), np.uint64(v1)):
-        q = np.uint64(k)
+    for q in range(np.uint64(v0), np.uint64(v1)):
         p = q + ur
         dx = xe[p] - xe[q]
         sm = she[q] * che[p] + che[q] * she[p]          # sin of the midpoint
