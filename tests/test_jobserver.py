@@ -137,6 +137,32 @@ def test_cancelled_client_kills_its_job(server):
         pytest.fail("the served job survived its cancelled client")
 
 
+def test_a_childs_pidfd_wakes_the_loop_when_it_exits_and_not_before():
+    # the accept loop selects on each child's pidfd: its exit is seen at once, not at
+    # the next poll (jobserver._POLL, 20 ms: about 10 ms per job on average)
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        os.close(w)
+        os.read(r, 1)                     # exit when the parent writes
+        os._exit(3)
+    os.close(r)
+    fd = jobserver._pidfd(pid)
+    if fd is None:
+        os.write(w, b"x")
+        os.waitpid(pid, 0)
+        pytest.skip("no pidfd_open here: the loop polls")
+    try:
+        import select
+        assert select.select([fd], [], [], 0.2)[0] == []          # running: not readable
+        os.write(w, b"x")
+        assert select.select([fd], [], [], 30)[0] == [fd]        # exited: readable
+        assert os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1]) == 3
+    finally:
+        os.close(fd)
+        os.close(w)
+
+
 def test_multithreaded_jobs_and_missing_servers_run_locally(tmp_path, monkeypatch):
     monkeypatch.setenv(jobserver.ENV, str(tmp_path / "nope.sock"))
     monkeypatch.setenv("OMP_NUM_THREADS", "1")

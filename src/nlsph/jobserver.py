@@ -90,12 +90,14 @@ def _recv(conn) -> tuple[dict, list[int]]:
     return decode_request(body), list(fds)
 
 
-def _child(req: dict, fds: list[int], closing) -> None:
+def _child(req: dict, fds: list[int], closing, closing_fds=()) -> None:
     """In the forked child: become the job's process and run it (never returns)."""
     code = 1
     try:
         for s in closing:
             s.close()
+        for fd in closing_fds:
+            os.close(fd)
         for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGCHLD, signal.SIGHUP):
             signal.signal(sig, signal.SIG_DFL)
         os.dup2(fds[0], 1)
@@ -215,12 +217,17 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
         os.umask(old)
     listener.listen(64)
     running: dict[int, socket.socket] = {}          # child pid -> its client connection
+    exits: dict[int, int] = {}                      # child pid -> its pidfd (readable at exit)
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     last = time.monotonic()
     try:
         while not stop:
-            readable, _, _ = select.select([listener, *running.values()], [], [], 0.02)
+            # A child's pidfd wakes the loop the moment it exits; the timeout only bounds
+            # how late a stop, the parent's exit or an idle server is noticed (and, where
+            # there are no pidfds, how late a child's exit is).
+            readable, _, _ = select.select([listener, *running.values(), *exits.values()], [], [],
+                                           _TICK if len(exits) == len(running) else _POLL)
             for s in readable:
                 if s is listener:
                     conn, _ = listener.accept()
@@ -231,11 +238,14 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
                         continue
                     pid = os.fork()
                     if pid == 0:
-                        _child(req, fds, [listener, conn, *running.values()])
+                        _child(req, fds, [listener, conn, *running.values()], list(exits.values()))
                     for fd in fds:
                         os.close(fd)
                     running[pid] = conn
-                else:                                   # a client hung up early: cancel
+                    pidfd = _pidfd(pid)
+                    if pidfd is not None:
+                        exits[pid] = pidfd
+                elif isinstance(s, socket.socket):      # a client hung up early: cancel
                     for pid, conn in list(running.items()):
                         if conn is s and not conn.recv(1, socket.MSG_PEEK):
                             _kill(pid)
@@ -249,6 +259,8 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
                         pass
                     conn.close()
                     del running[pid]
+                    if pid in exits:
+                        os.close(exits.pop(pid))
             if running:
                 last = time.monotonic()
             elif time.monotonic() - last > idle or not _alive(parent):
@@ -259,6 +271,20 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
             os.unlink(path)
         for pid in running:
             _kill(pid)
+
+
+#: the accept loop's wake-up without events (s): stop, parent and idle checks
+_TICK = 0.1
+#: ... and while a child has no pidfd (its exit is then found by polling)
+_POLL = 0.02
+
+
+def _pidfd(pid: int) -> int | None:
+    """A descriptor that becomes readable when child ``pid`` exits (Linux >= 5.3), or None."""
+    try:
+        return os.pidfd_open(pid)
+    except (AttributeError, OSError):
+        return None
 
 
 def _kill(pid: int) -> None:
