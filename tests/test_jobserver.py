@@ -47,6 +47,20 @@ def drawing(inputs, output):
                     metadata={"Software": None} if fmt == "png" else {"CreationDate": None})
     Path(output).write_text(str(gc.get_freeze_count()))
 
+def styled(inputs, output):
+    # the project's style, mathtext at the PNGs' 150 dpi: what the server's warm-up draws
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from nlsph import plotting
+    plotting.use_style()
+    fig, ax = plt.subplots()
+    ax.loglog([1e-3, 1e-1], [2e-6, 3e-2], "s-", label=r"$\|u_\delta - u\|_{\ell^2}$")
+    ax.set_xlabel(r"$h$"); ax.set_title(r"Model I, $\bar\delta = 0.2$"); ax.legend()
+    plotting.caption(fig, "a caption under the axes")
+    plotting.save(fig, f"{output}.pdf", f"{output}.png")
+    Path(output).write_text("ok")
+
 def compiled(inputs, output):
     import numba, numpy as np
     @numba.njit
@@ -194,17 +208,25 @@ def test_global_generators_are_seeded_per_job(server):
 
 
 def test_served_figures_and_compiled_code_equal_a_fresh_process(server):
-    """The server's preloaded libraries and numba warm-up leave no trace in what a job
-    computes or draws: served outputs are byte-identical to a fresh process'.  A served
+    """The server's preloaded libraries and warm-ups (numba's contexts, a figure in the
+    project's style) leave no trace in what a job computes or draws: served outputs are
+    byte-identical to a fresh process'.  A served
     job runs with the server's objects frozen (gc.freeze), a fresh one without."""
     tmp_path, path, pythonpath = server
+    log = tmp_path / "server.log"
+    for _ in range(600):                  # the figure warm-up is done between jobs
+        if "deferred set-up done" in log.read_text():
+            break
+        time.sleep(0.05)
+    else:
+        pytest.fail("the server never finished its deferred set-up")
     nowhere = str(tmp_path / "no-server.sock")
-    for function in ("drawing", "compiled"):
+    for function in ("drawing", "styled", "compiled"):
         assert run_job(tmp_path, path, pythonpath, function, f"{function}-served").wait(60) == 0
         assert run_job(tmp_path, nowhere, pythonpath, function, f"{function}-fresh").wait(120) == 0
     assert int((tmp_path / "drawing-served").read_text()) > 10_000
     assert (tmp_path / "drawing-fresh").read_text() == "0"
-    for name in ("drawing.png", "drawing.pdf", "compiled"):
+    for name in ("drawing.png", "drawing.pdf", "styled.png", "styled.pdf", "compiled"):
         a, _, b = name.partition(".")
         served, fresh = (tmp_path / f"{a}-{kind}{_}{b}" for kind in ("served", "fresh"))
         assert served.read_bytes() == fresh.read_bytes(), name

@@ -27,8 +27,9 @@ What keeps this equivalent to a fresh process:
   (:func:`socket_path`), so another checkout or environment never reaches it.
 * What the server sets up before forking is third-party state only: its imports,
   frozen (``gc.freeze``: a job's garbage collector never walks them, so their pages
-  stay shared), and numba's typing and target contexts (:func:`_warm_up`).  A test
-  checks that a served figure and a served numba result equal a fresh process'.
+  stay shared), numba's typing and target contexts (:func:`_warm_up`) and, once it
+  serves, matplotlib's caches (:data:`DEFERRED`, done between jobs).  A test checks
+  that a served figure and a served numba result equal a fresh process'.
 * Any failure to reach the server makes the client run the job itself.
 
 Measured by the job's stamp (``timing``): ``startup_s`` then covers the client's
@@ -55,10 +56,13 @@ import traceback
 # the client half (the job's process: delegate, servable, the request format) is nlsph.jobclient
 from .jobclient import ENV, HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_VARS, decode_request
 
-#: third-party modules the server imports before it forks (never nlsph's own)
+#: third-party modules the server imports before it serves (never nlsph's own): what
+#: the experiments use, which are the first jobs of a run
 PRELOAD = ("numpy", "scipy.sparse", "scipy.sparse.linalg", "scipy.linalg", "scipy.special",
            "scipy.fft", "scipy.spatial", "scipy.integrate", "scipy.interpolate", "pandas",
-           "xarray", "netCDF4", "yaml", "numba", "pyamg", "matplotlib")
+           "xarray", "netCDF4", "yaml", "numba", "pyamg")
+#: the project's matplotlib style: a data file (no nlsph code), read by _warm_figure
+STYLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "nlsph.mplstyle")
 _MAX_MSG = 1 << 22
 
 
@@ -137,19 +141,80 @@ def _preload() -> None:
         except ImportError:
             pass
     try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot  # noqa: F401  (its font cache, too)
-        # the backends every figure job saves with (0.14 s a job; backend_pdf imports fontTools)
-        import matplotlib.backends.backend_agg  # noqa: F401
-        import matplotlib.backends.backend_pdf  # noqa: F401
         import xarray
 
         xarray.backends.list_engines()
     except ImportError:
         pass
     _warm_up()
+
+
+def _use_agg() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
+def _warm_figure() -> None:
+    """Draw, to memory and under the project's style, what a figure job first draws.
+
+    A process's first figure looks up its fonts (``findfont`` scores every installed
+    font once per font size), builds the mathtext grammar and compiles matplotlib's
+    regular expressions: about 0.05 s a figure job paid for being a fresh fork.
+    Measured over the quick configuration's 31 figures, each drawn in a fork of a
+    preloaded process: 21.9 s without this, 20.4-20.5 s with it (the same figures
+    drawn a second time in the same fork: 19.4 s).  Only caches are filled: rcParams
+    are restored (``rc_context``), the figure is closed, and served figures equal a
+    fresh process' byte for byte (tests/test_jobserver.py).
+    """
+    import io
+
+    import matplotlib
+    import matplotlib.pyplot as plt
+
+    if not os.path.exists(STYLE):
+        return
+    with matplotlib.rc_context(fname=STYLE):
+        fig, ax = plt.subplots(figsize=(2.0, 1.5))
+        ax.plot([1.0, 2.0], [1.0, 3.0], "o-", label=r"$\|u_\delta - u\|_{\ell^2}$")
+        ax.set_xlabel(r"$h$")
+        ax.set_title("Model I")
+        ax.legend()
+        fig.text(0.5, 0.0, "caption", ha="center", va="top", fontsize=7, wrap=True)
+        fig.savefig(io.BytesIO(), format="png", dpi=150)
+        fig.savefig(io.BytesIO(), format="pdf")
+        plt.close(fig)
+
+
+#: set-up the server does after it starts serving, between jobs, in steps of at most
+#: 0.25 s (a job that arrives during one waits for it): only figure jobs use matplotlib,
+#: and the first of them comes seconds after the first experiment.  A job forked before
+#: the steps are done imports what it needs itself, as a fresh process would.
+DEFERRED = ("matplotlib", _use_agg, "matplotlib.text", "matplotlib.axes", "matplotlib.figure",
+            "matplotlib.pyplot",  # its font cache, too
+            # the backends every figure job saves with (backend_pdf imports fontTools)
+            "matplotlib.backends.backend_agg", "matplotlib.backends.backend_pdf", _warm_figure)
+#: ... begun once the first job is forked (Snakemake starts the first jobs right after
+#: the socket appears), or after this many seconds without one
+_GRACE = 1.0
+
+
+def _deferred(pending: list, t0: float) -> None:
+    """Run the next deferred step, its objects frozen like the preload's (:func:`serve`)."""
+    import importlib
+
+    gc.disable()
+    try:
+        step = pending.pop(0)
+        importlib.import_module(step) if isinstance(step, str) else step()
+    except Exception:  # noqa: BLE001 -- a missing library only means no head start
+        traceback.print_exc()
+    finally:
+        gc.freeze()
+        gc.enable()
+    if not pending:
+        print(f"nlsph.jobserver: deferred set-up done {time.monotonic() - t0:.2f} s after start",
+              file=sys.stderr, flush=True)
 
 
 def _warm_up() -> None:
@@ -165,9 +230,11 @@ def _warm_up() -> None:
     13).  Nothing of a job's own is compiled here, and served outputs equal a fresh
     process' byte for byte (tests/test_jobserver.py).
 
-    Not kept: drawing a figure to memory in the same way.  Figure jobs were not faster
-    for it (15.63 against 15.65 s over the quick run's figures), and it kept the server
-    0.44 s longer from its first job.
+    Figures are warmed up too, but after the server starts serving (:data:`DEFERRED`):
+    drawn here, a figure kept the server 0.44 s longer from its first job.  (That
+    figure, in matplotlib's default style and at 100 dpi, also made figure jobs no
+    faster: 15.63 against 15.65 s.  :func:`_warm_figure` draws in the project's style
+    at the PNGs' 150 dpi, since fonts are looked up, and mathtext parsed, per size.)
     """
     try:
         import numba
@@ -199,12 +266,18 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
     # generation, those objects are not traversed by a job's garbage collector, which
     # would otherwise touch (and so copy, after the fork) their pages in every child.
     # Collections are off while importing, so that no freed holes are left in them.
+    t0 = time.monotonic()
     gc.disable()
     _preload()
     gc.freeze()
     gc.enable()
-    if wait and sys.stdin.readline().strip() != "serve":
-        return
+    pending = list(DEFERRED)
+    if wait:
+        # until the word comes (the parse may still run), go on with the deferred steps
+        while pending and not select.select([sys.stdin], [], [], 0)[0]:
+            _deferred(pending, t0)
+        if sys.stdin.readline().strip() != "serve":
+            return
     with open(f"{path}.pid", "w") as fh:
         fh.write(str(os.getpid()))
     if os.path.exists(path):
@@ -220,14 +293,18 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
     exits: dict[int, int] = {}                      # child pid -> its pidfd (readable at exit)
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
-    last = time.monotonic()
+    last = bound = time.monotonic()
+    forked = False
     try:
         while not stop:
             # A child's pidfd wakes the loop the moment it exits; the timeout only bounds
             # how late a stop, the parent's exit or an idle server is noticed (and, where
             # there are no pidfds, how late a child's exit is).
-            readable, _, _ = select.select([listener, *running.values(), *exits.values()], [], [],
-                                           _TICK if len(exits) == len(running) else _POLL)
+            due = pending and (forked or time.monotonic() - bound > _GRACE)
+            timeout = 0.0 if due else _TICK if len(exits) == len(running) else _POLL
+            readable, _, _ = select.select([listener, *running.values(), *exits.values()], [], [], timeout)
+            if due and not readable:                   # nothing else to do: one deferred step
+                _deferred(pending, t0)
             for s in readable:
                 if s is listener:
                     conn, _ = listener.accept()
@@ -242,6 +319,7 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
                     for fd in fds:
                         os.close(fd)
                     running[pid] = conn
+                    forked = True
                     pidfd = _pidfd(pid)
                     if pidfd is not None:
                         exits[pid] = pidfd
