@@ -162,7 +162,7 @@ def _warm_figure() -> None:
     font once per font size), builds the mathtext grammar and compiles matplotlib's
     regular expressions: about 0.05 s a figure job paid for being a fresh fork.
     Measured over the quick configuration's 31 figures, each drawn in a fork of a
-    preloaded process: 21.9 s without this, 20.4-20.5 s with it (the same figures
+    preloaded process: 22.0 s without this, 20.5-20.6 s with it (the same figures
     drawn a second time in the same fork: 19.4 s).  Only caches are filled: rcParams
     are restored (``rc_context``), the figure is closed, and served figures equal a
     fresh process' byte for byte (tests/test_jobserver.py).
