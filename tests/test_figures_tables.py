@@ -552,6 +552,42 @@ def test_save_writes_the_png_of_a_tight_savefig_and_a_pdf_page_holding_its_drawi
     assert min(margins) >= pad / 2, margins
 
 
+def test_save_with_frozen_ticks_draws_what_a_plain_savefig_draws(tmp_path):
+    # after the layout, save() fixes each axis' ticks (_freeze_ticks): a colour bar, a
+    # twin axis, minor ticks over many decades and an offset text come out as without it
+    from nlsph import plotting
+
+    plotting.use_style()
+
+    def make():
+        fig, (a, b) = plt.subplots(1, 2, figsize=(7, 3), layout="constrained")
+        x = np.logspace(-6, 0, 7)
+        a.loglog(x, x**1.5, "o-", label=r"$\|e\|_{\ell^2}$")
+        a.set_xlabel(r"$h$")
+        a.legend()
+        a.twinx().plot([1e-6, 1.0], [3e4, 7e4], "k:")
+        mesh = b.pcolormesh(np.arange(6.0), np.arange(5.0), np.arange(20.0).reshape(4, 5) * 1e-7)
+        fig.colorbar(mesh, ax=b, label="error")
+        b.set_title("map")
+        return fig
+
+    ref = make()
+    plotting.tidy_log_axes(ref)
+    ref.savefig(tmp_path / "ref.png", format="png", dpi=plotting.PNG_DPI, bbox_inches="tight",
+                metadata={"Software": None})
+    plt.close(ref)
+    fig = make()
+    calls = []
+    axis = fig.axes[0].xaxis
+    real = axis._update_ticks
+    axis._update_ticks = lambda: calls.append(1) or real()
+    plotting.save(fig, tmp_path / "f.pdf", tmp_path / "f.png")
+    assert (tmp_path / "f.png").read_bytes() == (tmp_path / "ref.png").read_bytes()
+    before = len(calls)
+    fig.savefig(tmp_path / "again.png", dpi=plotting.PNG_DPI)       # frozen: no new computation
+    assert len(calls) == before
+
+
 def test_work_precision_figure_tells_every_method_apart():
     # chapter 2 has 16 methods against an 8-colour cycle: beyond it, markers and line
     # styles change, so that no two methods share a colour, a marker and a line style
