@@ -203,6 +203,11 @@ ch3:
     path_N0: 8
     path_levels: 4
     repeats: 3
+  benchmark_ch3:         # the symbol-throughput benchmark (results/benchmarks/ch3.csv): a 129 x 129 lattice
+    K: 64
+    n_count: 16
+    deltas: [0.1, 0.4]
+    repeats: 3
 ch4_2d:
   dirichlet_2d_table:    # §4.2.1 bracket, eps = delta/3, last delta 0.0125 (notes item 25)
     deltas: [0.1, 0.05, 0.025, 0.0125]

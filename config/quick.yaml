@@ -200,6 +200,12 @@ ch3:
     path_N0: 8
     path_levels: 2
     repeats: 3
+  benchmark_ch3:         # the symbol-throughput benchmark on a 33 x 33 lattice (a timing only: nothing
+                         # checks it; the paper config's 129 x 129 took 3 s of this run's 30)
+    K: 16
+    n_count: 16
+    deltas: [0.1, 0.4]
+    repeats: 3
 ch4_2d:
   dirichlet_2d_table:
     deltas: [0.1, 0.05, 0.025, 0.0125]

@@ -8,9 +8,11 @@ import pytest
 from conftest import REPO, load_config
 from nlsph.config import ConfigError, validate_chapter
 from nlsph.rates import lsq_order
+from nlsph.registry import chapters
 
 SCHEMA = REPO / "workflow" / "schemas" / "ch3.schema.yaml"
 QUICK = load_config()["ch3"]
+EXPERIMENTS = {e.name for e in chapters()["ch3"].experiments}
 
 # Acceptance windows of the least-squares order in delta, stated here (not imported from the
 # code under test): order 1 (Propositions 1, 3, 4, Theorem 8) and order 2 for the contrast
@@ -29,7 +31,7 @@ def run(name):
 
 @pytest.fixture(scope="module")
 def results():
-    return {n: run(n) for n in QUICK}
+    return {n: run(n) for n in QUICK if n in EXPERIMENTS}     # benchmark_ch3 is a summary's entry
 
 
 def test_quick_config_is_valid():

@@ -383,18 +383,16 @@ def test_ch2_benchmark_table(tmp_path):
     assert len(back) == len(out)
 
 
-def test_ch3_benchmark_table(tmp_path, monkeypatch):
+def test_ch3_benchmark_table(tmp_path):
     from nlsph.ch3 import benchmark
 
-    real = benchmark.symbol_throughput
-    monkeypatch.setattr(benchmark, "symbol_throughput",
-                        lambda: real(K=3, n_count=2, deltas=(0.4,), repeats=1))
     (tmp_path / "ch3").mkdir()
     (tmp_path / "benchmarks").mkdir()
     p = _write(xr.Dataset({"x": ("i", [1.0])}), tmp_path / "ch3" / "stokes_steady.nc",
                experiment="stokes_steady", wall_time_s=1.5)
     pd.DataFrame({"s": [2.5]}).to_csv(tmp_path / "benchmarks" / "stokes_steady.tsv", sep="\t", index=False)
-    out = benchmark.benchmark_table([p], tmp_path / "out" / "ch3.csv")
+    out = benchmark.benchmark_table([p], tmp_path / "out" / "ch3.csv", K=3, n_count=2, deltas=[0.4],
+                                    repeats=1)                # the sizes of the config entry
     exp = out[out.kind == "experiment"].iloc[0]
     assert exp["name"] == "stokes_steady" and exp.seconds == 1.5 and exp.job_seconds == 2.5
     tot = out[out.kind == "experiment_total"].iloc[0]

@@ -14,7 +14,7 @@ import yaml
 
 from conftest import REPO, load_config, planned_jobs, snakemake
 from nlsph.config import ConfigError, validate_chapter, validate_config
-from nlsph.registry import chapters
+from nlsph.registry import chapters, plan
 
 SCHEMA = REPO / "workflow" / "schemas" / "ch2.schema.yaml"
 GLOBAL = {"summary", "manifest", "all"}     # read every table / every result
@@ -47,12 +47,25 @@ def test_allow_unstable_admits_large_steps():
     (lambda c: c["ch4_2d"]["dirichlet_2d"].update(h_ratio=float("inf")),
      r"config key ch4_2d.dirichlet_2d.h_ratio: NaN and infinity"),
     (lambda c: c.clear(), r"no chapter block"),
+    (lambda c: c["ch3"]["benchmark_ch3"].update(K=0),
+     r"config key ch3.benchmark_ch3.K: 0 is less than the minimum of 2 \(rule benchmark_ch3\)"),
+    (lambda c: c["ch3"]["benchmark_ch3"].update(lattice=9),
+     r"config key ch3.benchmark_ch3: Additional properties are not allowed \('lattice' was unexpected\) "
+     r"\(rule benchmark_ch3\)"),
 ])
 def test_whole_config_rejected_before_any_job(edit, message):
     cfg = load_config()
     edit(cfg)
     with pytest.raises(ConfigError, match=message):
         validate_config(cfg, chapters(), REPO / "workflow" / "schemas")
+
+
+def test_a_summary_with_its_own_config_entry_gets_it_and_others_do_not():
+    cfg = load_config()                                  # the quick config
+    jobs = {j.rule: j for j in plan(cfg)}
+    assert jobs["benchmark_ch3"].spec["cfg"] == cfg["ch3"]["benchmark_ch3"] == {
+        "K": 16, "n_count": 16, "deltas": [0.1, 0.4], "repeats": 3}
+    assert "cfg" not in jobs["benchmark_ch2"].spec and "cfg" not in jobs["summary"].spec
 
 
 def write(tmp_path, cfg, name="cfg.yaml"):

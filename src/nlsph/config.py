@@ -133,7 +133,7 @@ def validate_config(config: dict, chapters: dict, schemas: Path) -> dict:
     for block, ch in chapters.items():
         if block in config:
             if not isinstance(config[block], dict) or not config[block]:
-                raise ConfigError(f"config key {block}: expected a mapping of experiments, got {config[block]!r}")
+                raise ConfigError(f"config key {block}: expected a mapping of experiments (and summaries' sizes), got {config[block]!r}")
             validate_chapter(config, block, schemas / ch.schema, ch.package)
     return limits
 

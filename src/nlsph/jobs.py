@@ -7,7 +7,7 @@ The spec (built by :func:`nlsph.registry.plan`) names the role and what to call:
 ``merge``   ``module.merge(cfg, level datasets)`` -> the experiment's Dataset
 ``table``   ``function(*datasets)`` -> DataFrame -> CSV and Markdown
 ``figure``  ``function(*datasets)`` -> Figure -> PDF and PNG
-``summary`` ``function(input paths, output path)``
+``summary`` ``function(input paths, output path, **cfg)`` (``cfg``: the summary's own config entry, if any)
 
 Results are written atomically with provenance (:mod:`nlsph.io`); last, the job
 writes its stamp file (its stamp and the SHA-256 of each output), which is how a
@@ -155,7 +155,7 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
     elif role == "summary":
         function = resolve(spec["function"])
         clock.lap("startup_s")
-        function(list(spec["inputs"]), outs["out"])
+        function(list(spec["inputs"]), outs["out"], **spec.get("cfg", {}))
         clock.lap("compute_s")
     else:
         raise ValueError(f"unknown job role {role!r}")

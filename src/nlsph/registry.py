@@ -54,7 +54,9 @@ class Figure:
 
 @dataclass(frozen=True)
 class Summary:
-    """A file written by ``function(input_paths, output_path)`` from several results."""
+    """A file written by ``function(input_paths, output_path, **cfg)`` from several results;
+    ``cfg`` is the chapter block's entry of the summary's name, if it has one (sizes of
+    a benchmark of its own: ``ch3.benchmark_ch3``)."""
 
     name: str
     function: str
@@ -231,7 +233,8 @@ def plan(config: dict) -> list[Job]:
                     rule=s.name, role="summary", block=block, outputs={"out": s.output},
                     inputs=ins, sources=src, log=f"results/logs/{s.name}.log",
                     benchmark=f"results/benchmarks/{s.name}.tsv",
-                    spec={"role": "summary", "function": s.function, "code": code}))
+                    spec={"role": "summary", "function": s.function, "code": code}
+                    | ({"cfg": cfg_block[s.name]} if s.name in cfg_block else {})))
     jobs += _table_jobs(global_tables(), located, "global", "Summaries across chapters", "")
     seen, files = {}, {}
     for j in jobs:

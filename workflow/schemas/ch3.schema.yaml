@@ -117,6 +117,15 @@ properties:
       path_N0: {type: integer, minimum: 4, multipleOf: 2}
       path_levels: {type: integer, minimum: 2}
       repeats: {type: integer, minimum: 3}
+  benchmark_ch3:
+    type: object
+    additionalProperties: false
+    description: "sizes of the symbol-throughput benchmark (rule benchmark_ch3)"
+    properties:
+      K: {type: integer, minimum: 2, description: "modes with integer components in [-K, K]: (2K+1)^2 of them"}
+      n_count: {type: integer, minimum: 1, description: "unit vectors n per mode"}
+      deltas: {type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}, description: "horizons timed"}
+      repeats: {type: integer, minimum: 1, description: "timed calls per kernel and delta; the fastest is kept"}
   spectral_modes:
     type: object
     additionalProperties: false

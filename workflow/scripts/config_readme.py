@@ -65,18 +65,26 @@ def render() -> str:
             out += [f"### `{block}.{e.name}`", "", doc, "",
                     f"Result `results/{ch.results}/{e.name}.nc`; tables "
                     + (", ".join(f"`{t.name}`" for t in e.tables) or "none") + "; figures "
-                    + (", ".join(f"`{f.name}`" for f in e.figures) or "none") + ".", "",
-                    "| key | type | meaning | paper | quick |", "|---|---|---|---|---|"]
-            props, sch = _props(schema, e.name)
-            keys = list(props) or sorted(set(full.get(block, {}).get(e.name, {})) |
-                                         set(quick.get(block, {}).get(e.name, {})))
-            fb = full.get(block, {}).get(e.name, {})
-            qb = quick.get(block, {}).get(e.name, {})
-            for k in keys:
-                kind, d = _describe(props.get(k, {}), sch)
-                out.append(f"| `{k}` | {kind} | {d} | {_value(fb, k)} | {_value(qb, k)} |")
-            out.append("")
+                    + (", ".join(f"`{f.name}`" for f in e.figures) or "none") + ".", ""]
+            out += _key_table(schema, block, e.name, full, quick)
+        for sm in ch.summaries:                   # a summary with sizes of its own
+            if sm.name not in schema.get("properties", {}):
+                continue
+            doc = schema["properties"][sm.name].get("description", "")
+            out += [f"### `{block}.{sm.name}`", "", f"{doc[:1].upper()}{doc[1:]}; output `{sm.output}`.", ""]
+            out += _key_table(schema, block, sm.name, full, quick)
     return "\n".join(out) + "\n"
+
+
+def _key_table(schema, block, name, full, quick):
+    out = ["| key | type | meaning | paper | quick |", "|---|---|---|---|---|"]
+    props, sch = _props(schema, name)
+    fb = full.get(block, {}).get(name, {})
+    qb = quick.get(block, {}).get(name, {})
+    for k in list(props) or sorted(set(fb) | set(qb)):
+        kind, d = _describe(props.get(k, {}), sch)
+        out.append(f"| `{k}` | {kind} | {d} | {_value(fb, k)} | {_value(qb, k)} |")
+    return out + [""]
 
 
 if __name__ == "__main__":

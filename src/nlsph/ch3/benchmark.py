@@ -3,8 +3,11 @@
 ``benchmark_table(paths, out_csv)`` reads the result files (wall time of ``run``) and
 the Snakemake ``benchmark:`` files beside them (job time including interpreter start),
 and measures the throughput of ``half_disk_symbol`` (evaluations of the 2-vector
-``lam^n_delta(xi)`` per second) on a 129 x 129 lattice times 16 unit vectors, per
-kernel and delta, plus the direct 2D quadrature for contrast.  Run standalone with
+``lam^n_delta(xi)`` per second) on a (2K+1) x (2K+1) lattice times ``n_count`` unit
+vectors, per kernel and delta, plus the direct 2D quadrature for contrast.  The sizes
+are the config entry ``ch3.benchmark_ch3`` (the paper config: K = 64, a 129 x 129
+lattice, 16 vectors, best of 3; the quick config measures a smaller lattice, whose
+arrays stay in cache, so its throughput reads higher).  Run standalone with
 ``python -m nlsph.ch3.benchmark [results/ch3/*.nc]``.
 """
 
@@ -48,8 +51,10 @@ def symbol_throughput(K: int = 64, n_count: int = 16, deltas=(0.1, 0.4), repeats
     return rows
 
 
-def benchmark_table(paths, out_csv) -> pd.DataFrame:
-    """Experiment wall times (run and Snakemake job) and symbol throughput, written to ``out_csv``."""
+def benchmark_table(paths, out_csv, K: int = 64, n_count: int = 16, deltas=(0.1, 0.4),
+                    repeats: int = 3) -> pd.DataFrame:
+    """Experiment wall times (run and Snakemake job) and symbol throughput (lattice
+    ``K``, ``n_count`` vectors, ``deltas``, best of ``repeats``), written to ``out_csv``."""
     rows = []
     for p in paths:
         p = Path(p)
@@ -63,7 +68,7 @@ def benchmark_table(paths, out_csv) -> pd.DataFrame:
         rows.append({"kind": "experiment_total", "name": "ch3",
                      "seconds": sum(r["seconds"] for r in rows),
                      "job_seconds": sum(r["job_seconds"] for r in rows)})
-    rows += symbol_throughput()
+    rows += symbol_throughput(K=K, n_count=n_count, deltas=tuple(deltas), repeats=repeats)
     out = pd.DataFrame(rows)
     out["load_avg_1min"] = os.getloadavg()[0]
     out["cpus"] = os.cpu_count()
