@@ -61,6 +61,12 @@ def styled(inputs, output):
     plotting.save(fig, f"{output}.pdf", f"{output}.png")
     Path(output).write_text("ok")
 
+def tiny():
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1])
+    return fig
+
 def compiled(inputs, output):
     import numba, numpy as np
     @numba.njit
@@ -96,9 +102,13 @@ def server(tmp_path):
     assert not os.path.exists(path), "the server did not exit on stop()"
 
 
-def run_job(tmp_path, path, pythonpath, function, name, **env):
-    spec = {"role": "summary", "function": f"helper_mod:{function}", "inputs": [],
-            "outputs": {"out": name}, "stamp": "s", "stamp_file": f"{name}.json", "rule": name}
+def run_job(tmp_path, path, pythonpath, function, name, role="summary", **env):
+    # role "summary": function(inputs, output); role "figure": function() -> Figure,
+    # saved to name.pdf and name.png (a figure request makes the server finish its
+    # deferred set-up before the fork)
+    outputs = {"out": name} if role == "summary" else {"pdf": f"{name}.pdf", "png": f"{name}.png"}
+    spec = {"role": role, "function": f"helper_mod:{function}", "inputs": [],
+            "outputs": outputs, "stamp": "s", "stamp_file": f"{name}.json", "rule": name}
     environ = dict(os.environ, PYTHONPATH=pythonpath, MARK="m1", **env)
     environ[jobserver.ENV] = path
     for v in jobserver.THREAD_VARS:
@@ -214,12 +224,12 @@ def test_served_figures_and_compiled_code_equal_a_fresh_process(server):
     job runs with the server's objects frozen (gc.freeze), a fresh one without."""
     tmp_path, path, pythonpath = server
     log = tmp_path / "server.log"
-    for _ in range(600):                  # the figure warm-up is done between jobs
-        if "deferred set-up done" in log.read_text():
-            break
-        time.sleep(0.05)
-    else:
-        pytest.fail("the server never finished its deferred set-up")
+    assert "deferred set-up done" not in log.read_text()
+    # the first figure job is forked only after the server's deferred set-up (matplotlib,
+    # the warm-up figure): its start-up counts the wait
+    assert run_job(tmp_path, path, pythonpath, "tiny", "tiny", role="figure").wait(60) == 0
+    assert "deferred set-up done" in log.read_text()
+    assert json.loads((tmp_path / "tiny.json").read_text())["timing"]["startup_s"] > 0.2
     nowhere = str(tmp_path / "no-server.sock")
     for function in ("drawing", "styled", "compiled"):
         assert run_job(tmp_path, path, pythonpath, function, f"{function}-served").wait(60) == 0
@@ -293,4 +303,4 @@ def test_request_round_trip():
     msg = jobclient.encode_request(argv, env, "/tmp/dir with space", 0.125)
     assert struct.unpack("!I", msg[:4])[0] == len(msg) - 4
     req = jobclient.decode_request(msg[4:])
-    assert req == {"argv": argv, "env": env, "cwd": "/tmp/dir with space", "client_age_s": 0.125}
+    assert req == {"argv": argv, "env": env, "cwd": "/tmp/dir with space", "client_start": 0.125}

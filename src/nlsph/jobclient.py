@@ -11,7 +11,7 @@ largest part of a small job's overhead.
 The request is one message: a 4-byte length, then NUL-separated fields (no field of a
 command line, an environment or a path can contain NUL)::
 
-    client age (s) \\0 cwd \\0 len(argv) \\0 argv[0] \\0 ... \\0 KEY=VALUE \\0 ...
+    client start (s, CLOCK_MONOTONIC) \\0 cwd \\0 len(argv) \\0 argv[0] \\0 ... \\0 KEY=VALUE \\0 ...
 
 with the client's stdout and stderr passed as file descriptors (``SCM_RIGHTS``).  The
 reply is the job's exit status as a 4-byte signed integer.
@@ -52,19 +52,23 @@ def servable() -> bool:
     return all(os.environ.get(v, "1") == "1" for v in THREAD_VARS)
 
 
-def encode_request(argv: list[str], env: dict[str, str], cwd: str, client_age: float) -> bytes:
-    """The request message, length prefix included (see the module docstring)."""
-    fields = [repr(client_age), cwd, str(len(argv)), *argv, *(f"{k}={v}" for k, v in env.items())]
+def encode_request(argv: list[str], env: dict[str, str], cwd: str, client_start: float) -> bytes:
+    """The request message, length prefix included (see the module docstring).
+
+    ``client_start``: when the client process started, on the system-wide monotonic
+    clock, so that the server can count a job's start-up up to its fork, waits included.
+    """
+    fields = [repr(client_start), cwd, str(len(argv)), *argv, *(f"{k}={v}" for k, v in env.items())]
     body = b"\0".join(os.fsencode(f) for f in fields)
     return struct.pack("!I", len(body)) + body
 
 
 def decode_request(body: bytes) -> dict:
-    """The fields of a request body: argv, env, cwd and client_age_s."""
+    """The fields of a request body: argv, env, cwd and client_start."""
     f = [os.fsdecode(x) for x in body.split(b"\0")]
     n = int(f[2])
     env = dict(kv.split("=", 1) for kv in f[3 + n:])
-    return {"client_age_s": float(f[0]), "cwd": f[1], "argv": f[3:3 + n], "env": env}
+    return {"client_start": float(f[0]), "cwd": f[1], "argv": f[3:3 + n], "env": env}
 
 
 def delegate(argv: list[str]) -> int | None:
@@ -74,7 +78,9 @@ def delegate(argv: list[str]) -> int | None:
         return None
     import _socket
 
-    msg = encode_request(argv, dict(os.environ), os.getcwd(), process_age())
+    import time
+
+    msg = encode_request(argv, dict(os.environ), os.getcwd(), time.monotonic() - process_age())
     sock = _socket.socket(_socket.AF_UNIX, _socket.SOCK_STREAM)
     try:
         sock.connect(path)

@@ -186,17 +186,27 @@ def _warm_figure() -> None:
         plt.close(fig)
 
 
-#: set-up the server does after it starts serving, between jobs, in steps of at most
-#: 0.25 s (a job that arrives during one waits for it): only figure jobs use matplotlib,
-#: and the first of them comes seconds after the first experiment.  A job forked before
-#: the steps are done imports what it needs itself, as a fresh process would.
+#: set-up the server does after it starts serving, in steps of at most 0.25 s: only
+#: figure jobs use matplotlib, and the first of them comes seconds after the first
+#: experiment.  A step runs only when no job of the server's is running (so that it never
+#: takes a core from a job being timed), and the remaining steps all run before the
+#: first figure job is forked, in that job's place (its stamp's ``startup_s`` includes
+#: the wait).  A job forked before the steps are done imports what it needs itself, as
+#: a fresh process would.
 DEFERRED = ("matplotlib", _use_agg, "matplotlib.text", "matplotlib.axes", "matplotlib.figure",
             "matplotlib.pyplot",  # its font cache, too
             # the backends every figure job saves with (backend_pdf imports fontTools)
             "matplotlib.backends.backend_agg", "matplotlib.backends.backend_pdf", _warm_figure)
-#: ... begun once the first job is forked (Snakemake starts the first jobs right after
-#: the socket appears), or after this many seconds without one
-_GRACE = 1.0
+
+
+def _draws(req: dict) -> bool:
+    """Whether the request is a figure job (``python -m nlsph.jobs '<spec>'``, role figure)."""
+    import json
+
+    try:
+        return json.loads(req["argv"][-1]).get("role") == "figure"
+    except (IndexError, ValueError, AttributeError):
+        return False
 
 
 def _deferred(pending: list, t0: float) -> None:
@@ -293,17 +303,17 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
     exits: dict[int, int] = {}                      # child pid -> its pidfd (readable at exit)
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
-    last = bound = time.monotonic()
+    last = time.monotonic()
     forked = False
     try:
         while not stop:
             # A child's pidfd wakes the loop the moment it exits; the timeout only bounds
             # how late a stop, the parent's exit or an idle server is noticed (and, where
             # there are no pidfds, how late a child's exit is).
-            due = pending and (forked or time.monotonic() - bound > _GRACE)
+            due = pending and forked and not running
             timeout = 0.0 if due else _TICK if len(exits) == len(running) else _POLL
             readable, _, _ = select.select([listener, *running.values(), *exits.values()], [], [], timeout)
-            if due and not readable:                   # nothing else to do: one deferred step
+            if due and not readable:                   # no job running, none asked: one step
                 _deferred(pending, t0)
             for s in readable:
                 if s is listener:
@@ -313,6 +323,10 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
                     except (OSError, ValueError):
                         conn.close()
                         continue
+                    while pending and _draws(req):      # the first figure job: finish the set-up
+                        _deferred(pending, t0)
+                    # the job's start-up until the fork: the client's, and its waits here
+                    req["client_age_s"] = max(0.0, time.monotonic() - req.get("client_start", time.monotonic()))
                     pid = os.fork()
                     if pid == 0:
                         _child(req, fds, [listener, conn, *running.values()], list(exits.values()))
