@@ -28,8 +28,9 @@ What keeps this equivalent to a fresh process:
 * What the server sets up before forking is third-party state only: its imports,
   frozen (``gc.freeze``: a job's garbage collector never walks them, so their pages
   stay shared), numba's typing and target contexts (:func:`_warm_up`) and, once it
-  serves, matplotlib's caches (:data:`DEFERRED`, done between jobs).  A test checks
-  that a served figure and a served numba result equal a fresh process'.
+  serves, matplotlib and its caches (:data:`DEFERRED`: when none of its jobs runs, and
+  at the latest before the first figure job).  A test checks that a served figure and
+  a served numba result equal a fresh process'.
 * Any failure to reach the server makes the client run the job itself.
 
 Measured by the job's stamp (``timing``): ``startup_s`` then covers the client's
@@ -267,7 +268,8 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
 
     ``wait``: after the imports, read one line from stdin and serve only if it is
     ``serve`` (:func:`spawn`); at end of file (the parent closed the pipe or exited)
-    return without touching ``path``.
+    return without touching ``path``.  While waiting for that line it goes on with the
+    :data:`DEFERRED` steps; what is left of them runs once serving (see there).
     """
     for v in THREAD_VARS:
         os.environ[v] = "1"
