@@ -512,6 +512,15 @@ def _pdf_drawing_extent(fig):
     return fig.get_tightbbox(renderer)
 
 
+def _plain_tight_png(fig, path):
+    """The reference for plotting.save's PNG: a plain tight savefig of the same figure."""
+    from nlsph import plotting
+
+    plotting.tidy_log_axes(fig)
+    fig.savefig(path, format="png", dpi=plotting.PNG_DPI, bbox_inches="tight", metadata={"Software": None})
+    plt.close(fig)
+
+
 def test_save_writes_the_png_of_a_tight_savefig_and_a_pdf_page_holding_its_drawing(tmp_path):
     import re
 
@@ -528,11 +537,7 @@ def test_save_writes_the_png_of_a_tight_savefig_and_a_pdf_page_holding_its_drawi
         b.set_title("right-hand panel with a long title")
         return fig
 
-    ref = make()
-    plotting.tidy_log_axes(ref)
-    ref.savefig(tmp_path / "ref.png", format="png", dpi=plotting.PNG_DPI, bbox_inches="tight",
-                metadata={"Software": None})
-    plt.close(ref)
+    _plain_tight_png(make(), tmp_path / "ref.png")
     fig = make()
     plotting.save(fig, tmp_path / "f.pdf", tmp_path / "f.png")
     assert (tmp_path / "f.png").read_bytes() == (tmp_path / "ref.png").read_bytes()
@@ -569,11 +574,7 @@ def test_save_with_frozen_ticks_draws_what_a_plain_savefig_draws(tmp_path):
         b.set_title("map")
         return fig
 
-    ref = make()
-    plotting.tidy_log_axes(ref)
-    ref.savefig(tmp_path / "ref.png", format="png", dpi=plotting.PNG_DPI, bbox_inches="tight",
-                metadata={"Software": None})
-    plt.close(ref)
+    _plain_tight_png(make(), tmp_path / "ref.png")
     fig = make()
     calls = []
     axis = fig.axes[0].xaxis

@@ -51,10 +51,9 @@ def symbol_throughput(K: int = 64, n_count: int = 16, deltas=(0.1, 0.4), repeats
     return rows
 
 
-def benchmark_table(paths, out_csv, K: int = 64, n_count: int = 16, deltas=(0.1, 0.4),
-                    repeats: int = 3) -> pd.DataFrame:
-    """Experiment wall times (run and Snakemake job) and symbol throughput (lattice
-    ``K``, ``n_count`` vectors, ``deltas``, best of ``repeats``), written to ``out_csv``."""
+def benchmark_table(paths, out_csv, **sizes) -> pd.DataFrame:
+    """Experiment wall times (run and Snakemake job) and symbol throughput, written to
+    ``out_csv``; ``sizes`` (K, n_count, deltas, repeats) go to :func:`symbol_throughput`."""
     rows = []
     for p in paths:
         p = Path(p)
@@ -68,7 +67,7 @@ def benchmark_table(paths, out_csv, K: int = 64, n_count: int = 16, deltas=(0.1,
         rows.append({"kind": "experiment_total", "name": "ch3",
                      "seconds": sum(r["seconds"] for r in rows),
                      "job_seconds": sum(r["job_seconds"] for r in rows)})
-    rows += symbol_throughput(K=K, n_count=n_count, deltas=tuple(deltas), repeats=repeats)
+    rows += symbol_throughput(**sizes)
     out = pd.DataFrame(rows)
     out["load_avg_1min"] = os.getloadavg()[0]
     out["cpus"] = os.cpu_count()
