@@ -52,13 +52,13 @@ benchmark: $(STAMP)  ## wall time of whole runs (DAG, quick; empty and warm numb
 # `make review A=old/results B=results`: two archives, nothing computed.
 review: $(STAMP)  ## compare a fresh run (quick, or EXPERIMENTS at full size) or archive B with archive A
 ifdef A
-	$(BIN)/python -m nlsph.review $(A) $(or $(B),results)
+	$(BIN)/python -m nlsph.publish.review $(A) $(or $(B),results)
 else ifdef EXPERIMENTS
 	$(BIN)/snakemake -j$(CORES) --configfile config/config.yaml --directory build/review-full $(EXPERIMENTS)
-	$(BIN)/python -m nlsph.review results build/review-full/results --experiments $(EXPERIMENTS)
+	$(BIN)/python -m nlsph.publish.review results build/review-full/results --experiments $(EXPERIMENTS)
 else
 	$(BIN)/snakemake -j$(CORES) --configfile config/quick.yaml --directory build/review
-	$(BIN)/python -m nlsph.review results build/review/results
+	$(BIN)/python -m nlsph.publish.review results build/review/results
 endif
 
 report: $(STAMP)  ## report.html from the archive (recomputes nothing)

@@ -54,7 +54,7 @@ for _block, _targets in TARGETS.items():
             _targets,
 
 
-# Local runs hand each job to a warm process that forks it (nlsph.jobserver): the same
+# Local runs hand each job to a warm process that forks it (nlsph.pipeline.runner.server): the same
 # code, without ~1 s of interpreter and library start-up per job. NLSPH_JOBSERVER=0
 # turns it off; cluster executors never use it.
 onstart:

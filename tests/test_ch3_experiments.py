@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from conftest import REPO, load_config
-from nlsph.config import ConfigError, validate_chapter
-from nlsph.rates import lsq_order
-from nlsph.registry import chapters
+from nlsph.pipeline.config import ConfigError, validate_chapter
+from nlsph.analysis.rates import lsq_order
+from nlsph.pipeline.registry import chapters
 
 SCHEMA = REPO / "workflow" / "schemas" / "ch3.schema.yaml"
 QUICK = load_config()["ch3"]

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 import yaml
 
-from nlsph.config import ConfigError, validate_chapter
+from nlsph.pipeline.config import ConfigError, validate_chapter
 from nlsph.ch4.dirichlet1d import check, convergence, hypotheses, truncation
 from nlsph.ch4.dirichlet1d.tables import hypotheses_table, rate_table, truncation_table
-from nlsph.rates import lsq_order
+from nlsph.analysis.rates import lsq_order
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEMA = REPO / "workflow" / "schemas" / "ch4_1d.schema.yaml"

@@ -9,7 +9,7 @@ from nlsph.ch4.dirichlet2d import manufactured as mf
 from nlsph.ch4.dirichlet2d.experiments import check, run
 from nlsph.ch4.dirichlet2d.tables import rate_table
 from nlsph.ch4.dirichlet2d.solver import Discretization
-from nlsph.config import ConfigError, validate_chapter
+from nlsph.pipeline.config import ConfigError, validate_chapter
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEMA = REPO / "workflow" / "schemas" / "ch4_2d.schema.yaml"

@@ -1,11 +1,11 @@
-"""Code hashes (nlsph.codehash): every import of a job's modules is followed, wherever
+"""Code hashes (nlsph.pipeline.codehash): every import of a job's modules is followed, wherever
 it is written, so that an edit to any imported file reruns the job."""
 
 from __future__ import annotations
 
 import ast
 
-from nlsph import codehash
+from nlsph.pipeline import codehash
 
 NESTED = '''
 import a0

@@ -9,7 +9,7 @@ from pathlib import Path
 import numba
 import pytest
 
-from nlsph.compilelock import compile_lock, lock_path
+from nlsph.pipeline.runner.compilelock import compile_lock, lock_path
 
 
 def _held(path):
@@ -41,7 +41,7 @@ def test_a_second_process_waits_for_the_first(tmp_path, monkeypatch):
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path),
                PYTHONPATH=os.pathsep.join([str(Path(__file__).parents[1] / "src"),
                                            os.environ.get("PYTHONPATH", "")]))
-    waiter = ("from nlsph.compilelock import compile_lock\n"
+    waiter = ("from nlsph.pipeline.runner.compilelock import compile_lock\n"
               "with compile_lock('group'): print(open(%r).read())" % str(tmp_path / "cache"))
     with compile_lock("group"):
         proc = subprocess.Popen([sys.executable, "-c", waiter], env=env, stdout=subprocess.PIPE, text=True)
@@ -93,7 +93,7 @@ def test_simulate_compiles_each_model_under_its_lock_once_and_runs_outside_it(mo
 
     import numpy as np
 
-    from nlsph import compilelock
+    from nlsph.pipeline.runner import compilelock
     from nlsph.ch2 import schemes, sources
 
     taken = []

@@ -470,7 +470,7 @@ def test_fig4_error_1d_plots_the_dataset():
 
 
 def test_log_tick_labels_are_plain_text_powers_of_ten():
-    from nlsph.plotting import power_of_ten
+    from nlsph.analysis.plotting import power_of_ten
 
     assert [power_of_ten(v) for v in (1e-3, 1.0, 10.0, 100.0, 2e-3, 0.5, 1e-12)] == [
         "10\u207b\u00b3", "1", "10", "10\u00b2", "2\u00d710\u207b\u00b3", "5\u00d710\u207b\u00b9",
@@ -481,7 +481,7 @@ def test_log_tick_labels_are_plain_text_powers_of_ten():
 def test_save_replaces_only_the_default_log_formatter_and_solves_the_layout_once(tmp_path, monkeypatch):
     from matplotlib.ticker import FuncFormatter, ScalarFormatter
 
-    from nlsph import plotting
+    from nlsph.analysis import plotting
 
     fig, (a, b) = plt.subplots(1, 2, layout="constrained")
     a.loglog([1e-3, 1.0], [1e-4, 1.0])
@@ -514,7 +514,7 @@ def _pdf_drawing_extent(fig):
 
 def _plain_tight_png(fig, path):
     """The reference for plotting.save's PNG: a plain tight savefig of the same figure."""
-    from nlsph import plotting
+    from nlsph.analysis import plotting
 
     plotting.tidy_log_axes(fig)
     fig.savefig(path, format="png", dpi=plotting.PNG_DPI, bbox_inches="tight", metadata={"Software": None})
@@ -524,7 +524,7 @@ def _plain_tight_png(fig, path):
 def test_save_writes_the_png_of_a_tight_savefig_and_a_pdf_page_holding_its_drawing(tmp_path):
     import re
 
-    from nlsph import plotting
+    from nlsph.analysis import plotting
 
     plotting.use_style()
 
@@ -558,7 +558,7 @@ def test_save_writes_the_png_of_a_tight_savefig_and_a_pdf_page_holding_its_drawi
 def test_save_with_frozen_ticks_draws_what_a_plain_savefig_draws(tmp_path):
     # after the layout, save() fixes each axis' ticks (_freeze_ticks): a colour bar, a
     # twin axis, minor ticks over many decades and an offset text come out as without it
-    from nlsph import plotting
+    from nlsph.analysis import plotting
 
     plotting.use_style()
 
@@ -590,7 +590,7 @@ def test_save_with_frozen_ticks_draws_what_a_plain_savefig_draws(tmp_path):
 def test_work_precision_figure_tells_every_method_apart():
     # chapter 2 has 16 methods against an 8-colour cycle: beyond it, markers and line
     # styles change, so that no two methods share a colour, a marker and a line style
-    from nlsph.workprecision_figures import work_precision
+    from nlsph.analysis.workprecision_figures import work_precision
 
     n, levels = 17, 3
     t = np.tile(np.logspace(-3, -1, levels), (n, 1))

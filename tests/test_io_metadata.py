@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from nlsph import io, metadata
+from nlsph.pipeline import io, metadata
 
 PROVENANCE = ("experiment", "thesis", "thesis_reproduces", "git_commit", "git_dirty",
               "config_json", "package_versions", "wall_time_s", "created", "host_cpus",
@@ -152,7 +152,7 @@ def test_remove_stale_tmp(tmp_path):
 
 
 def test_package_versions_follow_imports():
-    code = ("import json, sys; from nlsph.io import package_versions as pv; "
+    code = ("import json, sys; from nlsph.pipeline.io import package_versions as pv; "
             "a = pv(); import numba; b = pv(); print(json.dumps([a, b]))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout

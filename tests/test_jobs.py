@@ -1,4 +1,4 @@
-"""nlsph.jobs.execute: a module's warm_up is the job's JIT phase, not its computation."""
+"""nlsph.pipeline.jobs.execute: a module's warm_up is the job's JIT phase, not its computation."""
 
 import json
 import sys
@@ -7,7 +7,7 @@ import textwrap
 import pytest
 import xarray as xr
 
-from nlsph import jobs
+from nlsph.pipeline import jobs
 
 WARM_S, RUN_S = 0.3, 0.05
 
@@ -93,7 +93,7 @@ def test_the_experiments_with_compiled_kernels_warm_them_up():
     warm_up: otherwise an empty cache's compile is booked as its computation."""
     import re
 
-    from nlsph import codehash, registry
+    from nlsph.pipeline import codehash, registry
 
     found, missing = [], []
     for chapter in registry.chapters().values():

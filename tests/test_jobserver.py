@@ -1,4 +1,4 @@
-"""The local job server (nlsph.jobserver): a served job behaves like a fresh process."""
+"""The local job server (nlsph.pipeline.runner.server): a served job behaves like a fresh process."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from nlsph import jobclient, jobserver
+from nlsph.pipeline.runner import client as jobclient, server as jobserver
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -52,7 +52,7 @@ def styled(inputs, output):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from nlsph import plotting
+    from nlsph.analysis import plotting
     plotting.use_style()
     fig, ax = plt.subplots()
     ax.loglog([1e-3, 1e-1], [2e-6, 3e-2], "s-", label=r"$\|u_\delta - u\|_{\ell^2}$")
@@ -114,7 +114,7 @@ def run_job(tmp_path, path, pythonpath, function, name, role="summary", **env):
     for v in jobserver.THREAD_VARS:
         environ.setdefault(v, "1")
     with open(tmp_path / f"{name}.log", "w") as err:
-        return subprocess.Popen([sys.executable, "-m", "nlsph.jobs", json.dumps(spec)],
+        return subprocess.Popen([sys.executable, "-m", "nlsph.pipeline.jobs", json.dumps(spec)],
                                 cwd=tmp_path, env=environ, stderr=err)
 
 
@@ -296,9 +296,9 @@ def test_a_spawned_server_that_is_discarded_leaves_a_running_one_alone(server):
 
 
 def test_request_round_trip():
-    # the client's message (nlsph.jobclient) carries argv, environment and cwd unchanged,
+    # the client's message (nlsph.pipeline.runner.client) carries argv, environment and cwd unchanged,
     # including '=' in values, empty fields and non-ASCII text
-    argv = ["/x/nlsph/jobs.py", json.dumps({"a": "b=c", "é": [1, 2]}), ""]
+    argv = ["/x/nlsph/pipeline/jobs.py", json.dumps({"a": "b=c", "é": [1, 2]}), ""]
     env = {"PATH": "/bin:/usr/bin", "EQ": "a=b=c", "EMPTY": "", "UNI": "δ→h²"}
     msg = jobclient.encode_request(argv, env, "/tmp/dir with space", 0.125)
     assert struct.unpack("!I", msg[:4])[0] == len(msg) - 4

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from nlsph import io, manifest
+from nlsph.pipeline import io, manifest
 
 REPO = Path(__file__).resolve().parents[1]
 ARCHIVE = REPO / "results"

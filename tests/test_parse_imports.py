@@ -4,7 +4,7 @@ Every Snakemake invocation, and every job step of a cluster run, parses the Snak
 ``workflow/rules/common.smk`` imports the registries and, for each configured
 experiment, its module (``check``, ``estimate``, ``levels``). Those modules import
 numba-compiled code, scipy, xarray and pandas inside the functions that run in the job
-(nlsph.registry); one of them imported at module level would cost every parse 0.1-0.3 s.
+(nlsph.pipeline.registry); one of them imported at module level would cost every parse 0.1-0.3 s.
 """
 
 from __future__ import annotations
@@ -26,12 +26,12 @@ import json, sys
 sys.path.insert(0, {src!r})
 from pathlib import Path
 
-from nlsph.config import check_resources, load_config, validate_config
-from nlsph.freshness import reconcile  # noqa: F401
-from nlsph.io import remove_stale_tmp  # noqa: F401
-from nlsph.registry import assign_stamps, chapters, plan
-from nlsph.reporting import rst_text, table_summary  # noqa: F401
-from nlsph.scheduling import limit_reevaluation_timers  # noqa: F401
+from nlsph.pipeline.config import check_resources, load_config, validate_config
+from nlsph.pipeline.freshness import reconcile  # noqa: F401
+from nlsph.pipeline.io import remove_stale_tmp  # noqa: F401
+from nlsph.pipeline.registry import assign_stamps, chapters, plan
+from nlsph.publish.report import rst_text, table_summary  # noqa: F401
+from nlsph.pipeline.runner.patches import limit_reevaluation_timers  # noqa: F401
 
 repo = Path({repo!r})
 cfg = load_config([{config!r}], {{}}, repo / "config" / "config.yaml")

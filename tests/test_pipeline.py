@@ -13,8 +13,8 @@ import xarray as xr
 import yaml
 
 from conftest import REPO, load_config, planned_jobs, snakemake
-from nlsph.config import ConfigError, validate_chapter, validate_config
-from nlsph.registry import chapters, plan
+from nlsph.pipeline.config import ConfigError, validate_chapter, validate_config
+from nlsph.pipeline.registry import chapters, plan
 
 SCHEMA = REPO / "workflow" / "schemas" / "ch2.schema.yaml"
 GLOBAL = {"summary", "manifest", "all"}     # read every table / every result
@@ -107,10 +107,10 @@ def test_chapter_summaries_and_their_experiments_go_first(tmp_path):
 
 def test_every_job_command_sets_threads_and_numpys_hugepage_default(tmp_path):
     # jobs use the threads their rule declares and, unless the environment says otherwise,
-    # NumPy without madvise hugepages (nlsph.jobclient): served or not, every job the same
+    # NumPy without madvise hugepages (nlsph.pipeline.runner.client): served or not, every job the same
     out = snakemake("-n", "-p", "--forceall", "--configfile", REPO / "config/quick.yaml",
                     "--directory", tmp_path).stdout
-    commands = [line for line in out.splitlines() if "-m nlsph.jobs" in line]
+    commands = [line for line in out.splitlines() if "-m nlsph.pipeline.jobs" in line]
     assert len(commands) > 100
     for c in commands:
         assert "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1" in c and "NUMBA_NUM_THREADS=1" in c
@@ -286,7 +286,7 @@ def test_corrupt_result_reruns_its_producer(quick_run):
 
 @pytest.mark.slow
 def test_stale_tmp_files_are_removed(quick_run):
-    from nlsph.io import _host
+    from nlsph.pipeline.io import _host
 
     tmp = quick_run / f"results/ch3/stokes_steady.nc.{_host()}-999999999.abc123.tmp"   # writer gone
     tmp.write_bytes(b"partial")
@@ -329,9 +329,9 @@ def test_report_contains_every_figure_and_table(quick_run):
 def test_archive_is_current():
     """Every archived output was produced by the current code and config (its stamp
     matches); a stale archive is reported with the files concerned."""
-    from nlsph.config import load_config as load_all
-    from nlsph.freshness import is_fresh
-    from nlsph.registry import assign_stamps, plan
+    from nlsph.pipeline.config import load_config as load_all
+    from nlsph.pipeline.freshness import is_fresh
+    from nlsph.pipeline.registry import assign_stamps, plan
 
     cfg = load_all([], {}, REPO / "config" / "config.yaml")
     jobs = plan(cfg)

@@ -1,4 +1,4 @@
-"""Archive comparison (nlsph.review) on small synthetic results directories."""
+"""Archive comparison (nlsph.publish.review) on small synthetic results directories."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from nlsph import review
-from nlsph.rates import series_rows
+from nlsph.publish import review
+from nlsph.analysis.rates import series_rows
 
 
 def make_results(root, *, deltas=(0.2, 0.1, 0.05, 0.025), scale=1.0, order_shift=0.0,

@@ -1,9 +1,9 @@
-"""nlsph.scheduling: at most one pending re-evaluation timer in Snakemake's scheduler."""
+"""nlsph.pipeline.runner.patches: at most one pending re-evaluation timer in Snakemake's scheduler."""
 
 import threading
 import time
 
-from nlsph.scheduling import limit_reevaluation_timers
+from nlsph.pipeline.runner.patches import limit_reevaluation_timers
 
 
 def _scheduler_class():

@@ -119,7 +119,7 @@ def test_1d_benchmark_times_its_experiments_and_skips_the_block_s_others(tmp_pat
 
 def test_2d_work_precision_rows_carry_the_baselines_error():
     from nlsph.ch4.dirichlet2d.work import work_precision
-    from nlsph.workprecision import dataset
+    from nlsph.analysis.workprecision import dataset
 
     rows = work_precision([0.4], h_ratio=2, methods=["proposed", "morris"], repeats=1,
                           baseline_max_unknowns=10**6)

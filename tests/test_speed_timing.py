@@ -1,7 +1,7 @@
 """median_time: median, spread and result of repeated calls."""
 import pytest
 
-from nlsph import timing
+from nlsph.analysis import timing
 
 
 def test_median_time_returns_median_spread_and_result(monkeypatch):

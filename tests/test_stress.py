@@ -8,8 +8,8 @@ import xarray as xr
 
 from nlsph.ch2 import runs, sources, tables
 from nlsph.ch2.schemes import simulate
-from nlsph.health import check_finite
-from nlsph.rates import scatter, series_rows, verdict
+from nlsph.pipeline.health import check_finite
+from nlsph.analysis.rates import scatter, series_rows, verdict
 
 
 def test_blowup_ends_cleanly_with_status_and_finite_errors():
@@ -110,7 +110,7 @@ def test_stress_horizon_end_to_end():
     """delta = h^2/10: classical upwinding, order 1 to the local solution; delta = 1 with the local
     source: the O(delta) model error, order 0 (window +-0.2); with the nonlocal source: order 1."""
     from nlsph.ch2.experiments import stress_horizon
-    from nlsph.stability import table
+    from nlsph.analysis.stability import table
     ds = stress_horizon.run({"models": ["I", "II"], "N": [80, 160, 320], "c_dt": {"I": 0.25, "II": 0.125}})
     df = table(ds)
     assert list(df.columns) == ["experiment", "case", "parameter", "value", "verdict", "measure", "measure_name"]
@@ -233,7 +233,7 @@ def test_stress_boundary_figure_with_and_without_2d_row():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from nlsph.stress_figures import stress_boundary as fig_fn
+    from nlsph.analysis.stress_figures import stress_boundary as fig_fn
     eps, eps2 = [0.5, 1e-3], [1e-1, 1e-4]
     one = np.ones((2, 1, 2))
     ds = xr.Dataset({k: (("method", "delta", "eps"), one) for k in ("condition", "inverse_norm", "matrix_norm", "error")},

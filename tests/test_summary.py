@@ -1,4 +1,4 @@
-"""Generated summary (nlsph.summary) and README blocks (workflow/scripts/update_readme.py)
+"""Generated summary (nlsph.publish.summary) and README blocks (workflow/scripts/update_readme.py)
 on small synthetic results."""
 
 from __future__ import annotations
@@ -12,8 +12,9 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from nlsph import io, summary
-from nlsph.rates import series_rows, write_table
+from nlsph.pipeline import io
+from nlsph.publish import summary
+from nlsph.analysis.rates import series_rows, write_table
 
 REPO = Path(__file__).resolve().parents[1]
 SCRIPT = REPO / "workflow" / "scripts" / "update_readme.py"

@@ -4,10 +4,10 @@ cores: 2
 # scheduling round: on the whole DAG that was 26 s of CPU taken from the jobs on these
 # 2 cores. The greedy scheduler respects the same dependencies and resources at a
 # fraction of the cost. (The rounds themselves are kept from multiplying by
-# nlsph.scheduling; workflow/notes/speed.md, section 10.)
+# nlsph.pipeline.runner.patches; workflow/notes/speed.md, section 10.)
 scheduler: greedy
 rerun-incomplete: true
-# Freshness is decided from content (nlsph.freshness.reconcile dates every output newer
+# Freshness is decided from content (nlsph.pipeline.freshness.reconcile dates every output newer
 # than its inputs when fresh, older when stale), so Snakemake acts on those dates alone:
 # no checksum shortcut for inputs (it would keep a stale job whose sources are unchanged)
 # and no params trigger (report captions are params that follow the tables).

@@ -22,7 +22,7 @@ default-resources:
 slurm-status-command: sacct
 slurm-init-seconds-before-status-checks: 20
 slurm-keep-successful-logs: true
-# Freshness is decided from content (nlsph.freshness.reconcile dates every output newer
+# Freshness is decided from content (nlsph.pipeline.freshness.reconcile dates every output newer
 # than its inputs when fresh, older when stale), so Snakemake acts on those dates alone:
 # no checksum shortcut for inputs (it would keep a stale job whose sources are unchanged)
 # and no params trigger (report captions are params that follow the tables).

@@ -1,17 +1,17 @@
 # The pipeline's rules, generated from the chapters' registries (nlsph.<chapter>.registry).
-# Every job runs `python -m nlsph.jobs '<spec>'`; see nlsph.registry for the job kinds.
+# Every job runs `python -m nlsph.pipeline.jobs '<spec>'`; see nlsph.pipeline.registry for the job kinds.
 import json
 import re
 import sys
 from collections import defaultdict
 
-from nlsph.config import check_resources, load_config, validate_config
-from nlsph.freshness import reconcile
-from nlsph.io import remove_stale_tmp
-from nlsph.jobclient import HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_VARS
-from nlsph.registry import assign_stamps, chapters, plan
-from nlsph.reporting import rst_text, table_summary
-from nlsph.scheduling import limit_reevaluation_timers
+from nlsph.pipeline.config import check_resources, load_config, validate_config
+from nlsph.pipeline.freshness import reconcile
+from nlsph.pipeline.io import remove_stale_tmp
+from nlsph.pipeline.runner.client import HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_VARS
+from nlsph.pipeline.registry import assign_stamps, chapters, plan
+from nlsph.publish.report import rst_text, table_summary
+from nlsph.pipeline.runner.patches import limit_reevaluation_timers
 
 SCHEMAS = REPO / "workflow" / "schemas"
 CHAPTERS = chapters()
@@ -30,7 +30,7 @@ JOBS = plan(config)
 assign_stamps(JOBS)
 check_resources(JOBS, LIMITS)
 if workflow.is_main_process:
-    # at most one pending scheduler re-evaluation (Snakemake 9.27.1; nlsph.scheduling)
+    # at most one pending scheduler re-evaluation (Snakemake 9.27.1; nlsph.pipeline.runner.patches)
     limit_reevaluation_timers()
     for _root in ("results", "figures"):
         remove_stale_tmp(_root)
@@ -38,11 +38,11 @@ if workflow.is_main_process:
 
 # jobs use the threads their rule declares, no more (BLAS, numba)
 THREAD_ENV = " ".join(f"{v}={{threads}}" for v in THREAD_VARS)
-# and NumPy's hugepage advice off unless the environment sets it (nlsph.jobclient)
+# and NumPy's hugepage advice off unless the environment sets it (nlsph.pipeline.runner.client)
 HUGEPAGE_ENV = f"{HUGEPAGE_VAR}=${{{{{HUGEPAGE_VAR}:-{HUGEPAGE_DEFAULT}}}}}"
 RUN = (
     f"{THREAD_ENV} {HUGEPAGE_ENV} NUMBA_CACHE_DIR=.snakemake/numba-cache PYTHONPATH={REPO / 'src'} "
-    f"{sys.executable} -m nlsph.jobs"
+    f"{sys.executable} -m nlsph.pipeline.jobs"
 )
 
 
@@ -58,7 +58,7 @@ def _spec(by_level):
 # The scheduler enforces `runtime` as the job's time limit (SLURM: sbatch -t, minutes),
 # and there a job's wall time includes its start-up (the jobstep's Snakemake parse,
 # imports, numba JIT: 20-80 s on a loaded 2-core node), which the registries'
-# estimates (the computation; nlsph.config.check_resources) leave out. A 1-minute
+# estimates (the computation; nlsph.pipeline.config.check_resources) leave out. A 1-minute
 # estimate made work_precision_ch4_2d end in TIMEOUT under `make test-slurm`.
 RUNTIME_MIN = 10
 

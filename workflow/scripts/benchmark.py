@@ -22,7 +22,7 @@ single run could both meet and miss a target.
 Writes results/benchmarks/wall_time.csv: run, config, targets, numba cache, median wall
 time and its range, the sum of the jobs' own times from their stamps (start-up to output
 written), their CPU seconds and their JIT phases (medians), the number of jobs, the
-repeats, the cores and the CPU (:func:`nlsph.io.cpu_model`; rows measured on different
+repeats, the cores and the CPU (:func:`nlsph.pipeline.io.cpu_model`; rows measured on different
 processors do not compare), the target the issue set (whole DAG <= 90 s, quick <= 30 s)
 and the commit. The README's "pipeline
 wall time" block is generated from it. The chapters' per-job ``benchmark:`` files stay
@@ -39,7 +39,7 @@ import sys
 import time
 from pathlib import Path
 
-from nlsph.io import cpu_model
+from nlsph.pipeline.io import cpu_model
 
 REPO = Path(__file__).resolve().parents[2]
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")

@@ -13,7 +13,7 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "src"))
-from nlsph.registry import chapters  # noqa: E402
+from nlsph.pipeline.registry import chapters  # noqa: E402
 
 
 def _props(schema, name):

@@ -3,7 +3,7 @@
     python workflow/scripts/update_readme.py [--readme README.md] [--results results] [--check]
 
 Every block between ``<!-- BEGIN generated:NAME -->`` and ``<!-- END generated:NAME -->``
-is replaced by ``nlsph.summary.render_block(NAME, results)``; text outside the blocks
+is replaced by ``nlsph.publish.summary.render_block(NAME, results)``; text outside the blocks
 is never touched. ``--check`` writes nothing and exits with 1 (printing a diff) when
 the README differs from what the results give.
 """
@@ -12,7 +12,7 @@ import difflib
 import sys
 from pathlib import Path
 
-from nlsph.summary import update_blocks
+from nlsph.publish.summary import update_blocks
 
 
 def main(argv=None) -> int:

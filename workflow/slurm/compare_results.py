@@ -43,7 +43,7 @@ FROM_WALL_TIMES = {"speedup_over_baseline"}   # baseline_time_s / time_s
 # No estimate needs a tolerance of its own: scipy's onenormest and pyamg's spectral-radius
 # estimate once drew from NumPy's unseeded global generator (1D particle condition numbers
 # moved by up to 25 % between runs, 2D particle errors by 9e-11); every job now seeds it
-# (nlsph.jobs._seed_global_rngs) and the 1D ||A||_1 is exact, so reruns are bit-identical.
+# (nlsph.pipeline.jobs._seed_global_rngs) and the 1D ||A||_1 is exact, so reruns are bit-identical.
 
 
 def is_timing(name: str, var) -> bool:

@@ -189,7 +189,7 @@ T_UP=$(($(date +%s) - T0))
 echo "cluster up after ${T_UP}s"
 
 # ----------------------------------------------------------------- 3. SLURM vs local
-# Both runs start from nothing: no results/, no stamps (nlsph.freshness finds nothing
+# Both runs start from nothing: no results/, no stamps (nlsph.pipeline.freshness finds nothing
 # fresh), no .snakemake/ metadata. So each must run every job of the plan below.
 rm -rf build/slurm build/slurm-local
 

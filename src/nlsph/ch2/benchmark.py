@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..io import open_result
+from nlsph.pipeline.io import open_result
 
 
 def benchmark_table(paths, out_csv) -> pd.DataFrame:

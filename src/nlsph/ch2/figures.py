@@ -5,7 +5,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..plotting import caption, reference_slope
+from nlsph.analysis.plotting import caption, reference_slope
 from .labels import EQUATIONS, PATH_LABELS
 
 MARKERS = {1: "o", 2: "s"}

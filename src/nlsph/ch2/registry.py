@@ -1,6 +1,6 @@
 """Chapter 2 wiring: experiments (config block ``ch2``), their tables and figures."""
 
-from nlsph.registry import Chapter, Experiment, Figure, Summary, Table
+from nlsph.pipeline.registry import Chapter, Experiment, Figure, Summary, Table
 
 T = "nlsph.ch2.tables:rate_table"
 F = "nlsph.ch2.figures:"
@@ -33,32 +33,32 @@ CHAPTERS = [Chapter(
                                    "against Model II on the AC paths."),)),
         # --- stress tests (issue 12): runs expected to blow up end cleanly with a recorded verdict
         Experiment("stress_cfl",
-                   tables=(Table("stress_cfl", "nlsph.stability:table",
+                   tables=(Table("stress_cfl", "nlsph.analysis.stability:table",
                                  "stress_cfl: verdicts (issue 12 stress test)"),),
-                   figures=(Figure("fig_stress_cfl", "nlsph.stress_figures:stress_cfl",
+                   figures=(Figure("fig_stress_cfl", "nlsph.analysis.stress_figures:stress_cfl",
                                    "Lemmas 2 and 6: critical dt/dt_bound (step matrix, positivity) against N, and max|U^n| against steps at dt/dt_bound = 0.5, 2, 8, ..."),)),
         Experiment("stress_long_time",
-                   tables=(Table("stress_long_time", "nlsph.stability:table",
+                   tables=(Table("stress_long_time", "nlsph.analysis.stability:table",
                                  "stress_long_time: verdicts (issue 12 stress test)"),),
-                   figures=(Figure("fig_stress_long_time", "nlsph.stress_figures:stress_long_time",
+                   figures=(Figure("fig_stress_long_time", "nlsph.analysis.stress_figures:stress_long_time",
                                    "Lemmas 2 and 6 beyond T = 1: error against T with the bound (1 + dt||c'||)^n, and max|U^n| of the T = 20 run."),)),
         Experiment("stress_disorder",
-                   tables=(Table("stress_disorder", "nlsph.stability:table",
+                   tables=(Table("stress_disorder", "nlsph.analysis.stability:table",
                                  "stress_disorder: verdicts (issue 12 stress test)"),),
-                   figures=(Figure("fig_stress_disorder", "nlsph.stress_figures:stress_disorder",
+                   figures=(Figure("fig_stress_disorder", "nlsph.analysis.stress_figures:stress_disorder",
                                    "Theorems 1-6 on perturbed initial positions: error against h for a = 0, 0.1h, 0.2h, 0.4h (expected order 1)."),)),
         Experiment("stress_horizon",
-                   tables=(Table("stress_horizon", "nlsph.stability:table",
+                   tables=(Table("stress_horizon", "nlsph.analysis.stability:table",
                                  "stress_horizon: verdicts (issue 12 stress test)"),),
-                   figures=(Figure("fig_stress_horizon", "nlsph.stress_figures:stress_horizon",
+                   figures=(Figure("fig_stress_horizon", "nlsph.analysis.stress_figures:stress_horizon",
                                    "delta = h^2/10 (classical upwinding) and delta = 1: error against h; order 1 to the local (h^2/10) or nonlocal (delta = 1) solution, order 0 to the local one at delta = 1."),)),
         Experiment("stress_viscosity",
-                   tables=(Table("stress_viscosity", "nlsph.stability:table",
+                   tables=(Table("stress_viscosity", "nlsph.analysis.stability:table",
                                  "stress_viscosity: verdicts (issue 12 stress test)"),),
-                   figures=(Figure("fig_stress_viscosity", "nlsph.stress_figures:stress_viscosity",
+                   figures=(Figure("fig_stress_viscosity", "nlsph.analysis.stress_figures:stress_viscosity",
                                    "Lemma 6 needs mu >= ||c - b||: Model II errors for mu below it down to 0, and the constant-c maximum principle."),)),
         Experiment("work_precision_ch2",
-                   figures=(Figure("work_precision_ch2", "nlsph.workprecision_figures:work_precision",
+                   figures=(Figure("work_precision_ch2", "nlsph.analysis.workprecision_figures:work_precision",
                                    "Work-precision (chapter 2 particle schemes): error against the median wall time of the "
                                    "computation per method, the baseline dashed; see tables work_precision "
                                    "and time_to_error."),)),

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..io import open_result
+from nlsph.pipeline.io import open_result
 from . import sources
 from .kernels import get_kernel
 from .labels import EQUATIONS, PATHS
@@ -147,7 +147,7 @@ def _warmup(model: str) -> None:
 def warm_up(cfg: dict) -> None:
     """Load (or compile) the entry point of each model the experiment runs:
     ``cfg["models"]``, else ``cfg["model"]``.  The job calls this before ``run`` and
-    books it as JIT time, apart from the computation (:mod:`nlsph.jobs`)."""
+    books it as JIT time, apart from the computation (:mod:`nlsph.pipeline.jobs`)."""
     for model in cfg["models"] if "models" in cfg else [cfg["model"]]:
         _warmup(model)
 

@@ -687,14 +687,14 @@ def simulate(x0, u0, n_steps, dt, model, scheme, R, code, mu, coef, fields,
     the same code side by side.  Every argument is passed on, so each entry point has
     one signature per argument types (an omitted default would be a second one).  The
     first call of a model in a process compiles its signature (or loads it from the
-    cache) under the model's compile lock (``nlsph.compilelock``), so that a job does
+    cache) under the model's compile lock (``nlsph.pipeline.runner.compilelock``), so that a job does
     not compile what another job is compiling; the run itself is outside the lock."""
     if model not in (1, 2):
         raise ValueError(f"model={model!r}: must be 1 or 2")
     run = _simulate_model1 if model == 1 else _simulate_model2
     args = (x0, u0, n_steps, dt, scheme, R, code, mu, coef, fields, bound,
             np.empty(0) if history is None else history)
-    from ..compilelock import warm_once
+    from nlsph.pipeline.runner.compilelock import warm_once
 
     warm_once(f"ch2-model{model}", lambda: run.compile(tuple(numba.typeof(a) for a in args)))
     return run(*args)

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..rates import series_rows
+from nlsph.analysis.rates import series_rows
 
 ORDER_WINDOW = (0.8, 1.2)   # least-squares order accepted as "first order"
 

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..io import open_result
+from nlsph.pipeline.io import open_result
 from . import symbols
 from .kernels import REGISTRY
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from nlsph.plotting import reference_slope
+from nlsph.analysis.plotting import reference_slope
 
 OP_STYLE = {"half": ("-", "o"), "full": ("--", "s"), "star": (":", "^")}
 OP_LABEL = {"half": "half disk $G^n_\\delta$", "full": "full disk (3.1)", "star": "$G^{\\star,k}_\\delta$ (3.8)"}

@@ -1,6 +1,6 @@
 """Chapter 3 wiring: experiments (config block ``ch3``), their tables and figures."""
 
-from nlsph.registry import Chapter, Experiment, Figure, Summary, Table
+from nlsph.pipeline.registry import Chapter, Experiment, Figure, Summary, Table
 
 T = "nlsph.ch3.tables:"
 F = "nlsph.ch3.figures:"
@@ -39,13 +39,13 @@ CHAPTERS = [Chapter(
                    "Fourier discretisation: error against N at fixed delta and on the joint path."),)),
         # --- stress test (issue 12)
         Experiment("stress_coercivity",
-                   tables=(Table("stress_coercivity", "nlsph.stability:table",
+                   tables=(Table("stress_coercivity", "nlsph.analysis.stability:table",
                                  "stress_coercivity: verdicts (issue 12 stress test)"),),
-                   figures=(Figure("fig_stress_coercivity", "nlsph.stress_figures:stress_coercivity",
+                   figures=(Figure("fig_stress_coercivity", "nlsph.analysis.stress_figures:stress_coercivity",
                                    "Theorem 7: min |lambda| and the Navier error against N delta, half-disk "
                                    "against full-disk gradient (constant kernel: full disk breaks)."),)),
         Experiment("work_precision_ch3",
-                   figures=(Figure("work_precision_ch3", "nlsph.workprecision_figures:work_precision",
+                   figures=(Figure("work_precision_ch3", "nlsph.analysis.workprecision_figures:work_precision",
                                    "Work-precision (chapter 3 Fourier solves): error against the median wall time of the "
                                    "computation per method, the baseline dashed; see tables work_precision "
                                    "and time_to_error."),)),

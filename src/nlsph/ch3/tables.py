@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from nlsph.rates import series_rows
+from nlsph.analysis.rates import series_rows
 
 ORDER_WINDOW = (0.8, 1.25)     # least-squares order in delta accepted as "order 1"
 

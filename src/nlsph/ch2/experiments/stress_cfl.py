@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ... import stability
+from nlsph.analysis import stability
 from .. import stress
 from ..runs import cfl_limit, warm_up  # noqa: F401
 

@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ... import stability
-from ...rates import lsq_order, verdict as rate_verdict
+from nlsph.analysis import stability
+from nlsph.analysis.rates import lsq_order, verdict as rate_verdict
 from .. import stress
 from ..runs import warm_up  # noqa: F401
 

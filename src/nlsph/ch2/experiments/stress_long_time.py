@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ... import stability
+from nlsph.analysis import stability
 from .. import stress
 from ..runs import n_steps, warm_up  # noqa: F401
 

@@ -14,8 +14,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ... import stability
-from ...rates import lsq_order
+from nlsph.analysis import stability
+from nlsph.analysis.rates import lsq_order
 from .. import sources, stress
 from .. import runs
 
@@ -27,7 +27,7 @@ THESIS = "Lemma 6 (positivity needs mu >= ||c - b||_inf); maximum principle for 
 
 def warm_up(cfg: dict) -> None:
     """Both models' compiled kernels: the runs are Model II's, and the maximum-principle
-    check runs Model I too (the job books this as JIT time, nlsph.jobs)."""
+    check runs Model I too (the job books this as JIT time, nlsph.pipeline.jobs)."""
     runs.warm_up({"models": ["I", "II"]})
 
 

@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from nlsph.timing import median_time
-from nlsph.workprecision import dataset
+from nlsph.analysis.timing import median_time
+from nlsph.analysis.workprecision import dataset
 
 from .. import sources
 from ..kernels import get_kernel

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ... import stability
+from nlsph.analysis import stability
 from .. import fields, solvers, symbols
 from ..fields import l2sq
 from ..kernels import REGISTRY

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from nlsph.timing import median_time
-from nlsph.workprecision import dataset
+from nlsph.analysis.timing import median_time
+from nlsph.analysis.workprecision import dataset
 
 from . import check as _check
 from .spectral_modes import embed, rel, solve

@@ -1,7 +1,7 @@
 """Registry of the chapter-4 1D experiments and their config checks.
 
 ``check(name, cfg)`` raises ValueError for what the JSON schema cannot express
-(called by ``nlsph.config.validate_chapter`` before any job starts).
+(called by ``nlsph.pipeline.config.validate_chapter`` before any job starts).
 """
 
 from __future__ import annotations

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from nlsph.rates import series_rows
+from nlsph.analysis.rates import series_rows
 
 # Expected orders in delta and the window the least-squares order must fall into.
 # morris_capped has no prediction in the thesis: "as measured" (window None).

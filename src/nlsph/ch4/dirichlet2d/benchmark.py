@@ -6,7 +6,7 @@ def write_benchmark(paths, path) -> None:
     iterations, unknowns and memory per (method, delta)."""
     import pandas as pd
 
-    from ...io import open_result
+    from nlsph.pipeline.io import open_result
 
     ds = open_result(paths[0])
     rows = []

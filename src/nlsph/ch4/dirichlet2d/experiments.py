@@ -165,7 +165,7 @@ def levels(cfg: dict) -> dict[str, dict]:
 
 def warm_up(cfg: dict) -> None:
     """Load (or compile) the 2D assembly kernels (``solver.warm_up``) before the timed
-    solves; the job books this as JIT time, apart from the computation (nlsph.jobs)."""
+    solves; the job books this as JIT time, apart from the computation (nlsph.pipeline.jobs)."""
     from .solver import warm_up as warm_up_solver
 
     warm_up_solver()

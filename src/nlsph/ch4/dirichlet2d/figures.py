@@ -6,7 +6,7 @@ import matplotlib.pyplot as plt
 from matplotlib.ticker import NullFormatter
 import numpy as np
 
-from nlsph.plotting import caption, reference_slope
+from nlsph.analysis.plotting import caption, reference_slope
 
 LABELS = {"proposed": "proposed (4.10)", "morris": "Morris (4.6)", "constant": "constant (4.5)",
           "morris_capped": "Morris, capped", "morris_radial": "Morris, radial distance"}

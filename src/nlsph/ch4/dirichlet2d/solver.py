@@ -47,11 +47,11 @@ L_BOX = 4.0
 
 def warm_up() -> None:
     """Compile (or load from numba's cache) every kernel of the assembly and the operator,
-    once per process, under the 2D compile lock (``nlsph.compilelock.warm_once``): one
+    once per process, under the 2D compile lock (``nlsph.pipeline.runner.compilelock.warm_once``): one
     small proposed operator reaches all of them with the argument types of every method
     and grid (the Morris lens rule is the strip rule's kernel; tests/test_compilelock.py).
     Warm, it costs 4 ms beyond loading the cache."""
-    from ...compilelock import warm_once
+    from nlsph.pipeline.runner.compilelock import warm_once
 
     def small_operator():
         D = Discretization("proposed", 0.4, 20)

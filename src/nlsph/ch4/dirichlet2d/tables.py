@@ -5,7 +5,7 @@ from __future__ import annotations
 import pandas as pd
 import xarray as xr
 
-from nlsph.rates import series_rows
+from nlsph.analysis.rates import series_rows
 
 from .experiments import EXPECTED_ORDER
 

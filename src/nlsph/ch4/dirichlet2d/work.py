@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from nlsph.timing import median_time
+from nlsph.analysis.timing import median_time
 
 from . import manufactured as mf
 from .baseline import solve_direct

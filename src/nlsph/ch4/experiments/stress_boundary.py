@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ... import stability
+from nlsph.analysis import stability
 from ..dirichlet1d import shifted
 from ..dirichlet1d.kernels import get_kernel
 from ..dirichlet1d.operators import METHODS, check_delta
@@ -61,7 +61,7 @@ def check(name: str, cfg: dict) -> None:
 
 def warm_up(cfg: dict) -> None:
     """The 2D assembly kernels, when the 2D part is configured (the job books this as
-    JIT time, nlsph.jobs)."""
+    JIT time, nlsph.pipeline.jobs)."""
     if "eps_2d" in cfg:
         from ..dirichlet2d.solver import warm_up as warm_up_solver
 

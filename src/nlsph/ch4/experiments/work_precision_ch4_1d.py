@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from nlsph.timing import median_time
-from nlsph.workprecision import dataset
+from nlsph.analysis.timing import median_time
+from nlsph.analysis.workprecision import dataset
 
 from ..dirichlet1d.baseline import solve_sparse
 from ..dirichlet1d.checks import check as _check

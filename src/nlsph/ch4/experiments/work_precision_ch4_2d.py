@@ -7,7 +7,7 @@ solved by a sparse direct solver, up to ``baseline_max_unknowns`` unknowns.
 
 from __future__ import annotations
 
-from nlsph.workprecision import dataset
+from nlsph.analysis.workprecision import dataset
 
 from ..dirichlet2d.experiments import check as _check
 from ..dirichlet2d.experiments import warm_up  # noqa: F401

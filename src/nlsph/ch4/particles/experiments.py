@@ -100,7 +100,7 @@ COORDS = {"method": ("boundary closure (schemes.METHODS_1D / METHODS_2D)", "1"),
 
 
 def _describe(ds, spec):
-    """long_name and units on every variable and coordinate (nlsph.io requires them)."""
+    """long_name and units on every variable and coordinate (nlsph.pipeline.io requires them)."""
     for k, (name, units) in {**COORDS, **spec}.items():
         if k in ds.variables:
             ds[k].attrs.update(long_name=name, units=units)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from nlsph.plotting import caption, reference_slope
+from nlsph.analysis.plotting import caption, reference_slope
 
 LABELS = {"proposed": "proposed", "proposed_volfrac": "proposed, far-arc fractions",
           "constant": "constant (4.5)", "morris": "Morris", "morris_capped": r"Morris, $\beta\leq1.5$",

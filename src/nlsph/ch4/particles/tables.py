@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from nlsph.rates import series_rows
+from nlsph.analysis.rates import series_rows
 
 EXTRA = ("discretization_share", "condition", "truncation_layer", "truncation_bulk", "asymmetry",
          "iterations", "time_distances", "time_solve")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .plotting import reference_slope
+from nlsph.analysis.plotting import reference_slope
 
 LS = {"I": "-", "II": "--"}
 MARK = ["o", "s", "^", "v", "D", "x"]

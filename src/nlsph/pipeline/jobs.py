@@ -1,6 +1,6 @@
-"""The one entry point behind every pipeline job: ``python -m nlsph.jobs '<job spec JSON>'``.
+"""The one entry point behind every pipeline job: ``python -m nlsph.pipeline.jobs '<job spec JSON>'``.
 
-The spec (built by :func:`nlsph.registry.plan`) names the role and what to call:
+The spec (built by :func:`nlsph.pipeline.registry.plan`) names the role and what to call:
 
 ``run``     ``module.run(cfg[, inputs])`` -> Dataset -> ``results/<dir>/<name>.nc``
 ``level``   ``module.run_level(level_cfg)`` -> one level's Dataset
@@ -9,10 +9,10 @@ The spec (built by :func:`nlsph.registry.plan`) names the role and what to call:
 ``figure``  ``function(*datasets)`` -> Figure -> PDF and PNG
 ``summary`` ``function(input paths, output path, **cfg)`` (``cfg``: the summary's own config entry, if any)
 
-Results are written atomically with provenance (:mod:`nlsph.io`); last, the job
+Results are written atomically with provenance (:mod:`nlsph.pipeline.io`); last, the job
 writes its stamp file (its stamp and the SHA-256 of each output), which is how a
 later parse knows the outputs are what this code and config produce
-(:mod:`nlsph.freshness`).  The stamp file also records where the job's time went
+(:mod:`nlsph.pipeline.freshness`).  The stamp file also records where the job's time went
 (``timing``: ``startup_s`` from the process' start to the first line of work, i.e.
 interpreter, imports and the job's own module; ``inputs_s``; ``jit_s``, the module's
 ``warm_up(cfg)`` if it has one, which loads its compiled kernels from numba's cache or
@@ -29,17 +29,10 @@ import importlib
 import sys
 import time
 
-from .jobclient import delegate, process_age
+from nlsph.pipeline.runner.client import delegate, process_age
 
-# json, logging and nlsph.freshness are imported where they are used: a served job's
-# process runs only main() up to the hand-over (nlsph.jobclient), and only that counts
-
-# What each role imports besides the job's own module (by name, so that the code hash
-# of a job covers exactly these: nlsph.registry adds them to every job of the role).
-WRITERS = {"run": ["nlsph.io", "nlsph.health"], "level": ["nlsph.io", "nlsph.health"],
-           "merge": ["nlsph.io", "nlsph.health"],
-           "table": ["nlsph.io", "nlsph.rates", "nlsph.reporting"], "figure": ["nlsph.io", "nlsph.plotting"],
-           "summary": []}
+# json, logging and nlsph.pipeline.freshness are imported where they are used: a served job's
+# process runs only main() up to the hand-over (nlsph.pipeline.runner.client), and only that counts
 
 
 class _Clock:
@@ -80,7 +73,7 @@ def _seed_global_rngs(seed: int = 0) -> None:
 
 
 def _datasets(paths):
-    return [importlib.import_module("nlsph.io").open_result(p) for p in paths]
+    return [importlib.import_module("nlsph.pipeline.io").open_result(p) for p in paths]
 
 
 def resolve(function: str):
@@ -94,16 +87,16 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
     is start-up time spent before this process existed (a job server's client)."""
     import logging
 
-    from .freshness import write_stamp
+    from nlsph.pipeline.freshness import write_stamp
 
     clock = _Clock(startup_offset)
     _seed_global_rngs()
     role, outs = spec["role"], spec["outputs"]
-    log = logging.getLogger("nlsph.jobs")
+    log = logging.getLogger("nlsph.pipeline.jobs")
     log.info("job %s (%s) start", spec["rule"] + (f" [{spec['level']}]" if spec.get("level") else ""), role)
     if role in ("run", "level", "merge"):
-        write_netcdf = importlib.import_module("nlsph.io").write_netcdf
-        health = importlib.import_module("nlsph.health")
+        write_netcdf = importlib.import_module("nlsph.pipeline.io").write_netcdf
+        health = importlib.import_module("nlsph.pipeline.health")
         mod = importlib.import_module(spec["module"])
         cfg = spec["cfg"]
         clock.lap("startup_s")
@@ -132,8 +125,8 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
         name = spec["experiment"] + (f"[{spec['level']}]" if role == "level" else "")
         write_netcdf(ds, outs["nc"], experiment=name, cfg=cfg, wall_time=wall)
     elif role == "table":
-        write_table = importlib.import_module("nlsph.rates").write_table
-        write_html = importlib.import_module("nlsph.reporting").write_html
+        write_table = importlib.import_module("nlsph.analysis.rates").write_table
+        write_html = importlib.import_module("nlsph.publish.report").write_html
         function = resolve(spec["function"])
         clock.lap("startup_s")
         inputs = _datasets(spec["inputs"])
@@ -143,7 +136,7 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
         write_table(df, outs["csv"], outs["md"], title=spec["title"])
         write_html(df, outs["html"], spec["title"])
     elif role == "figure":
-        plotting = importlib.import_module("nlsph.plotting")
+        plotting = importlib.import_module("nlsph.analysis.plotting")
         plotting.use_style()
         function = resolve(spec["function"])
         clock.lap("startup_s")
@@ -168,7 +161,7 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
 
 def main(argv=None, startup_offset: float = 0.0) -> None:
     """Run the job ``argv[0]``: in a local run's job server if there is one
-    (:mod:`nlsph.jobserver`, same result, no start-up cost), else in this process."""
+    (:mod:`nlsph.pipeline.runner.server`, same result, no start-up cost), else in this process."""
     if argv is None:
         argv = sys.argv[1:]
         code = delegate(sys.argv)

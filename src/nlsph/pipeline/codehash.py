@@ -20,8 +20,22 @@ import hashlib
 from functools import lru_cache
 from pathlib import Path
 
-SRC = Path(__file__).resolve().parent          # .../src/nlsph
+SRC = Path(__file__).resolve().parents[1]      # .../src/nlsph
 PACKAGE = SRC.name
+
+#: The version of the result files' format (netCDF attributes and encoding written by
+#: nlsph.pipeline.io, stamps): bump it when a change there should rewrite every result.
+RESULT_FORMAT = 1
+#: Modules that never change a number: the job runner, the writer of result files (its
+#: format is RESULT_FORMAT), freshness.  Imports of them are not followed, and their
+#: sources enter no code hash, so editing them plans no job.
+EXCLUDED = ("nlsph.pipeline.runner", "nlsph.pipeline.jobs", "nlsph.pipeline.io",
+            "nlsph.pipeline.freshness")
+
+
+def excluded(name: str) -> bool:
+    """Whether module ``name`` is outside every code hash (see EXCLUDED)."""
+    return any(name == e or name.startswith(e + ".") for e in EXCLUDED)
 
 
 @lru_cache(maxsize=None)
@@ -81,7 +95,7 @@ def _imports(path: Path) -> tuple[str, ...]:
     for mod in out:
         parts = mod.split(".")
         full.update(".".join(parts[: i + 1]) for i in range(len(parts)))
-    return tuple(sorted(m for m in full if module_file(m) is not None))
+    return tuple(sorted(m for m in full if module_file(m) is not None and not excluded(m)))
 
 
 def closure(modules) -> list[Path]:
@@ -102,9 +116,10 @@ def closure(modules) -> list[Path]:
     return sorted(seen)
 
 
-def code_hash(modules, extra_files=()) -> str:
-    """16-hex-digit hash of the sources of ``modules`` (with imports) and ``extra_files``."""
-    h = hashlib.sha256()
+def code_hash(modules, extra_files=(), salt: str = "") -> str:
+    """16-hex-digit hash of the sources of ``modules`` (with imports), ``extra_files``
+    and ``salt`` (the result format)."""
+    h = hashlib.sha256(salt.encode())
     for f in sorted(set(closure(modules)) | {Path(e) for e in extra_files}):
         h.update(f.relative_to(SRC).as_posix().encode())
         h.update(b"\0")

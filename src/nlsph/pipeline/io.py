@@ -5,7 +5,7 @@ temporary name in the target directory and renamed at the end, so a failed job
 never leaves a partial result behind (a killed one may leave the temporary file:
 :func:`remove_stale_tmp` deletes those).  Files are self-describing: CF-1.8 and
 ACDD-1.3 global attributes next to this project's provenance attributes, and a
-``long_name`` and ``units`` on every variable (:mod:`nlsph.metadata`).
+``long_name`` and ``units`` on every variable (:mod:`nlsph.pipeline.metadata`).
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ import numpy as np
 # The dirty flag is about the code and config that produce the numbers, not about the
 # archived outputs (results/, figures/) that a regeneration rewrites.
 CODE_PATHS = ("src", "workflow", "Snakefile", "config", "pyproject.toml")
-_REPO = Path(__file__).resolve().parents[2]
+_REPO = Path(__file__).resolve().parents[3]
 
 THESIS = "H. Lee, Some Applications of Nonlocal Models to SPH-like Methods, Columbia 2021"
 REFERENCES = ("H. Lee, Some Applications of Nonlocal Models to Smoothed Particle "
@@ -341,7 +341,7 @@ def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
         Recorded as provenance (:func:`provenance`).
     code_hash : str, optional
         Hash of the code that produced the numbers, recorded as the attribute
-        ``code_hash`` (read by :mod:`nlsph.manifest` to find stale files).
+        ``code_hash`` (read by :mod:`nlsph.pipeline.manifest` to find stale files).
 
     Returns
     -------
@@ -352,18 +352,18 @@ def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
     ------
     ValueError
         When a variable or coordinate has no long_name or units and
-        :data:`nlsph.metadata.DEFAULTS` has none for its name.
+        :data:`nlsph.pipeline.metadata.DEFAULTS` has none for its name.
 
     Notes
     -----
     Every variable and coordinate gets ``long_name`` and ``units``
-    (:func:`nlsph.metadata.describe`). Floating variables are zlib-compressed. The
+    (:func:`nlsph.pipeline.metadata.describe`). Floating variables are zlib-compressed. The
     file is created with the permissions of the user's umask (``mkstemp`` would
     leave 0600).
     """
     import netCDF4  # noqa: F401  (the writer's backend, imported before the package list)
 
-    from .metadata import describe
+    from nlsph.pipeline.metadata import describe
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -392,7 +392,7 @@ def run_experiment(module: str, cfg: dict, output, *, experiment: str, inputs=()
     t0 = time.perf_counter()
     ds = mod.run(cfg, *([list(inputs)] if inputs else []))
     wall = time.perf_counter() - t0
-    command = f"{shlex.join(sys.argv)}: nlsph.io.run_experiment({module!r}, output={str(output)!r})"
+    command = f"{shlex.join(sys.argv)}: nlsph.pipeline.io.run_experiment({module!r}, output={str(output)!r})"
     return write_netcdf(ds, output, experiment=experiment, cfg=cfg, wall_time=wall,
                         command=command, code_hash=code_hash)
 

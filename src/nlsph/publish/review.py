@@ -1,6 +1,6 @@
 """Compare two results directories: errors and fitted orders, with stated tolerances.
 
-``python -m nlsph.review A B [--experiments name ...] [--rtol-error X]
+``python -m nlsph.publish.review A B [--experiments name ...] [--rtol-error X]
 [--atol-error Z] [--atol-order Y]`` compares two ``results/`` folders (a fresh run
 and the archive, or the archives of two commits), each holding
 ``<chapter>/<name>.nc`` and ``tables/<name>.csv``:
@@ -133,7 +133,7 @@ class Review:
 def series_columns(df: pd.DataFrame) -> list[str]:
     """The columns that name a series of a rate table.
 
-    :func:`nlsph.rates.series_rows` writes the series keys first, then ``level``;
+    :func:`nlsph.analysis.rates.series_rows` writes the series keys first, then ``level``;
     per-level extras (``N``, ``discretization_error``, ...) follow the fit columns.
     So the series columns are those before ``level`` (or, in a table without
     ``level``, before ``x_name``/``x``), excluding the standard rate columns.
@@ -354,7 +354,7 @@ def compare_results(a, b, experiments=None, *, rtol_error: float = RTOL_ERROR,
     >>> review = compare_results("build/quick/results", "results")  # doctest: +SKIP
     >>> print(format_review(review))  # doctest: +SKIP
     """
-    from .io import open_result
+    from nlsph.pipeline.io import open_result
 
     a, b = Path(a), Path(b)
     for root in (a, b):
@@ -451,7 +451,7 @@ def format_review(review: Review, all_rows: bool = False) -> str:
 def main(argv=None) -> int:
     """Command line: print the review of two results directories; 1 if they disagree."""
     parser = argparse.ArgumentParser(
-        prog="python -m nlsph.review",
+        prog="python -m nlsph.publish.review",
         description="Compare the errors and fitted orders of two results directories.")
     parser.add_argument("a", type=Path, help="results directory A (e.g. a fresh run)")
     parser.add_argument("b", type=Path, help="results directory B (e.g. the archive)")

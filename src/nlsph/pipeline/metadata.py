@@ -223,7 +223,7 @@ def describe(ds, defaults: Mapping[str, tuple[str, str]] | None = None, *,
             listed = "; ".join(f"{n} (no {' or '.join(k)})" for n, k in sorted(missing.items()))
             raise ValueError(
                 f"undescribed variables: {listed}. Set attrs['long_name'] and attrs['units'] "
-                "in the experiment or add the name to nlsph.metadata.DEFAULTS")
+                "in the experiment or add the name to nlsph.pipeline.metadata.DEFAULTS")
     ds = ds.copy()
     for name, var in ds.variables.items():
         default = defaults.get(str(name))

@@ -1,6 +1,6 @@
 """The archive's manifest: which commit and code produced each result file.
 
-``python -m nlsph.manifest [RESULTS] [--output PATH]`` lists every
+``python -m nlsph.pipeline.manifest [RESULTS] [--output PATH]`` lists every
 ``<chapter>/<name>.nc`` under a results directory with the provenance recorded
 inside it (``experiment``, ``git_commit``, ``git_dirty``, ``code_hash`` when the
 writer recorded one) and the file's SHA-256, and writes ``RESULTS/MANIFEST.tsv``.
@@ -16,14 +16,14 @@ import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
-from .io import atomic_write
+from nlsph.pipeline.io import atomic_write
 
 __all__ = ["COLUMNS", "PROVENANCE", "result_files", "manifest_rows", "write_manifest", "stale",
            "main"]
 
 #: Columns of MANIFEST.tsv, in order.
 COLUMNS = ("path", "experiment", "git_commit", "code_hash", "sha256", "git_dirty", "status")
-#: Provenance attributes every result file carries (:func:`nlsph.io.provenance`).
+#: Provenance attributes every result file carries (:func:`nlsph.pipeline.io.provenance`).
 PROVENANCE = ("experiment", "thesis", "thesis_reproduces", "git_commit", "git_dirty",
               "config_json", "package_versions", "wall_time_s", "created", "host_cpus",
               "host_cpu")
@@ -142,7 +142,7 @@ def stale(rows, current: Mapping[str, str] | Callable[[str], str]) -> list[str]:
 
 def main(argv=None) -> int:
     """Command line: write the manifest; exit 1 when a file is unreadable or lacks provenance."""
-    parser = argparse.ArgumentParser(prog="python -m nlsph.manifest",
+    parser = argparse.ArgumentParser(prog="python -m nlsph.pipeline.manifest",
                                      description="List result files with commit, code hash "
                                                  "and SHA-256 (MANIFEST.tsv).")
     parser.add_argument("results", nargs="?", default="results", type=Path)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .plotting import caption
+from nlsph.analysis.plotting import caption
 
 
 def work_precision(ds):

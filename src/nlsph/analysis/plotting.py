@@ -129,7 +129,7 @@ def save(fig, pdf_path, png_path=None) -> None:
     changes no number leaves the files byte-identical.  Each file is written to a
     temporary name and renamed, so a killed job leaves no truncated figure.
     """
-    from .io import atomic_write
+    from nlsph.pipeline.io import atomic_write
 
     tidy_log_axes(fig)
     pdf_kw = {"metadata": {"CreationDate": None, "ModDate": None}}

@@ -51,7 +51,7 @@ def case_variables(cases: list[dict]) -> dict:
 
 def with_cases(ds: xr.Dataset, cases: list[dict]) -> xr.Dataset:
     """``ds`` with the case variables and a coordinate ``case`` (the case labels)."""
-    from .health import check_finite
+    from nlsph.pipeline.health import check_finite
 
     out = ds.assign(case_variables(cases))
     out = out.assign_coords(case=("case", np.array([c["case"] for c in cases]).astype(str)))

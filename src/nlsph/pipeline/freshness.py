@@ -40,7 +40,7 @@ def write_stamp(stamp_file, stamp: str, outputs, timing: dict | None = None) -> 
     body = {"stamp": stamp, "outputs": {o: sha256(o) for o in outputs}}
     if timing is not None:
         body["timing"] = timing
-    from .io import atomic_write
+    from nlsph.pipeline.io import atomic_write
 
     with atomic_write(stamp_file) as tmp:
         Path(tmp).write_text(json.dumps(body, indent=1, sort_keys=True) + "\n")

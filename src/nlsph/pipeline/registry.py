@@ -23,12 +23,20 @@ import importlib
 import json
 from dataclasses import dataclass, field
 
-from .codehash import SRC, closure, code_hash
-from .jobs import WRITERS, resolve  # noqa: F401  (resolve: one spelling for callers)
+from nlsph.pipeline.codehash import RESULT_FORMAT, SRC, closure, code_hash
 
 CHAPTER_REGISTRIES = ("nlsph.ch2.registry", "nlsph.ch3.registry", "nlsph.ch4.registry")
-STYLE = SRC / "nlsph.mplstyle"
-RUNNER = "nlsph.jobs"            # every job runs through it; its code is part of every hash
+STYLE = SRC / "analysis" / "nlsph.mplstyle"
+# What each role's outputs are made with besides the job's own module: the code hash of
+# a job covers these and their imports.  The job runner (nlsph.pipeline.jobs, the job
+# server, freshness) and the netCDF writer are not science: codehash.EXCLUDED keeps them
+# out, and the writer's format enters every hash as io.RESULT_FORMAT instead.
+WRITERS = {"run": ["nlsph.pipeline.health", "nlsph.pipeline.metadata"],
+           "level": ["nlsph.pipeline.health", "nlsph.pipeline.metadata"],
+           "merge": ["nlsph.pipeline.health", "nlsph.pipeline.metadata"],
+           "table": ["nlsph.analysis.rates", "nlsph.publish.report"],
+           "figure": ["nlsph.analysis.plotting"],
+           "summary": []}
 
 
 @dataclass(frozen=True)
@@ -116,9 +124,9 @@ class Job:
 WORK_PRECISION = ("work_precision_ch2", "work_precision_ch3", "work_precision_ch4_1d", "work_precision_ch4_2d")
 # tables across chapters, built from whichever of their inputs the configuration has
 GLOBAL_TABLES = (
-    Table("work_precision", "nlsph.workprecision:work_precision_table",
+    Table("work_precision", "nlsph.analysis.workprecision:work_precision_table",
           "Work-precision: error, median time and baseline time per method and level", WORK_PRECISION, True),
-    Table("time_to_error", "nlsph.workprecision:time_to_error_table",
+    Table("time_to_error", "nlsph.analysis.workprecision:time_to_error_table",
           "Time to reach a target error per method (log-log interpolation), and the cheapest method",
           WORK_PRECISION, True),
 )
@@ -148,10 +156,10 @@ def _split(function: str):
 
 
 def _hash_for(role: str, modules) -> tuple[str, list[str]]:
-    mods = [RUNNER, *WRITERS[role], *modules]
+    mods = [*WRITERS[role], *modules]
     extra = [STYLE] if role == "figure" else []
     files = [str(p) for p in closure(mods)] + [str(e) for e in extra]
-    return code_hash(mods, extra), files
+    return code_hash(mods, extra, salt=f"result-format {RESULT_FORMAT}"), files
 
 
 def plan(config: dict) -> list[Job]:
@@ -246,12 +254,12 @@ def plan(config: dict) -> list[Job]:
     tables = [j.outputs["csv"] for j in jobs if j.role == "table"]
     results = [o for j in jobs if j.role in ("run", "level", "merge") for o in j.outputs.values()]
     for name, function, outs, ins, caption in (
-            ("summary", "nlsph.summary:job",
+            ("summary", "nlsph.publish.summary:job",
              {"out": "results/summary.csv", "md": "results/summary.md", "html": "results/summary.html"},
              tables + [p for _, p in located.values()],
              "Every fitted series of the pipeline: chapter, experiment, thesis claim, expected and "
              "observed order (all levels and finest three), window, verdict, wall time."),
-            ("manifest", "nlsph.manifest:job", {"out": "results/MANIFEST.tsv"}, results, "")):
+            ("manifest", "nlsph.pipeline.manifest:job", {"out": "results/MANIFEST.tsv"}, results, "")):
         code, src = _hash_for("summary", [_split(function)[0]])
         jobs.append(Job(rule=name, role="summary", block="global", outputs=outs, inputs=ins, sources=src,
                         log=f"results/logs/{name}.log", benchmark=f"results/benchmarks/{name}.tsv",

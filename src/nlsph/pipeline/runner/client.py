@@ -1,10 +1,10 @@
-"""The client half of the job server: what ``python -m nlsph.jobs`` does before anything else.
+"""The client half of the job server: what ``python -m nlsph.pipeline.jobs`` does before anything else.
 
 A served job's process only hands its command line, environment, working directory and
-stdout/stderr to the server (:mod:`nlsph.jobserver`) and waits for the exit status.  So
+stdout/stderr to the server (:mod:`nlsph.pipeline.runner.server`) and waits for the exit status.  So
 this module imports nothing but what the interpreter has already loaded (``os``,
 ``sys``) and two C modules (``_socket``, ``struct``): the ``socket`` module (``enum``),
-``json`` (``re``) and ``logging`` that ``nlsph.jobs`` and ``nlsph.jobserver`` use were
+``json`` (``re``) and ``logging`` that ``nlsph.pipeline.jobs`` and ``nlsph.pipeline.runner.server`` use were
 30 ms of every job's 40 ms start-up, which the job server's fork (a few ms) made the
 largest part of a small job's overhead.
 
@@ -97,7 +97,7 @@ def delegate(argv: list[str]) -> int | None:
         while len(data) < 4:
             chunk = sock.recv(4 - len(data))
             if not chunk:                # the server went away mid-job
-                print("nlsph.jobserver: the job server closed the connection", file=sys.stderr)
+                print("nlsph.pipeline.runner.server: the job server closed the connection", file=sys.stderr)
                 return 1
             data += chunk
     finally:

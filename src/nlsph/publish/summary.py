@@ -1,6 +1,6 @@
 """The generated summary of every fitted series, and the README blocks made from it.
 
-``python -m nlsph.summary [RESULTS]`` reads every rate table
+``python -m nlsph.publish.summary [RESULTS]`` reads every rate table
 ``RESULTS/tables/<name>.csv`` that has an ``lsq_order`` column and writes
 ``RESULTS/summary.csv`` and ``RESULTS/summary.md``: one row per fitted series
 (chapter, experiment, series, thesis claim, expected order, observed order over all
@@ -28,9 +28,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .ch2.labels import EQUATIONS
-from .rates import lsq_order
-from .review import series_columns, series_label
+from nlsph.ch2.labels import EQUATIONS
+from nlsph.analysis.rates import lsq_order
+from nlsph.publish.review import series_columns, series_label
 
 __all__ = ["COLUMNS", "job", "fitted_series", "build_summary", "write_summary", "summary_markdown",
            "at_a_glance", "render_block", "update_blocks", "main"]
@@ -89,7 +89,7 @@ def fitted_series(table: pd.DataFrame) -> list[dict]:
     Parameters
     ----------
     table : pandas.DataFrame
-        A rate table (:func:`nlsph.rates.series_rows` rows).
+        A rate table (:func:`nlsph.analysis.rates.series_rows` rows).
 
     Returns
     -------
@@ -199,7 +199,7 @@ def write_summary(results, csv=None, md=None) -> tuple[Path, Path]:
 def job(inputs, output) -> None:
     """Pipeline entry (role ``summary``): ``summary.csv``/``.md``/``.html`` beside ``output``
     from the results directory that holds it; ``inputs`` are the tables it depends on."""
-    from .reporting import write_html
+    from nlsph.publish.report import write_html
 
     csv = Path(output)
     write_summary(csv.parent, csv, csv.with_suffix(".md"))
@@ -523,7 +523,7 @@ class InlineValues(dict):
             hits = [p for p in self.results.glob(f"*/**/{name}.nc") if p.parts[len(self.results.parts)] not in _SKIP_DIRS]
             if len(hits) != 1:
                 raise ValueError(f"result {name!r}: {len(hits)} files match under {self.results}")
-            from .io import open_result
+            from nlsph.pipeline.io import open_result
 
             self._nc[name] = open_result(hits[0])
         return self._nc[name]
@@ -591,7 +591,7 @@ def update_blocks(text: str, results) -> str:
 
 def main(argv=None) -> int:
     """Command line: write RESULTS/summary.csv and RESULTS/summary.md."""
-    parser = argparse.ArgumentParser(prog="python -m nlsph.summary",
+    parser = argparse.ArgumentParser(prog="python -m nlsph.publish.summary",
                                      description="Summary of every fitted series.")
     parser.add_argument("results", nargs="?", default="results", type=Path)
     args = parser.parse_args(argv)

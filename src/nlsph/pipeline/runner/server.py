@@ -1,15 +1,15 @@
 """A local job server: a warm process that forks one child per pipeline job.
 
-Every pipeline job is ``python -m nlsph.jobs '<spec>'``.  Started fresh, each pays
+Every pipeline job is ``python -m nlsph.pipeline.jobs '<spec>'``.  Started fresh, each pays
 about 0.6–1.0 s of CPU before its first line of work: the interpreter, NumPy, SciPy,
 pandas, xarray, netCDF4, numba, matplotlib.  With ~140 jobs that is most of the quick
 configuration's time.  In a local run (``snakemake -j2``) the Snakefile starts this
 server once: it begins importing those *third-party* libraries while Snakemake parses
 the workflow (:func:`spawn`), and once ``onstart`` knows the run is local it waits on a
-Unix socket (:func:`start`).  ``python -m nlsph.jobs`` then only connects, hands over its command
+Unix socket (:func:`start`).  ``python -m nlsph.pipeline.jobs`` then only connects, hands over its command
 line, environment, working directory and its stdout/stderr file descriptors, and
 waits; the server forks a child that runs the job exactly as the fresh process would
-(same ``nlsph.jobs.execute``, output written through the same stderr, exit status
+(same ``nlsph.pipeline.jobs.execute``, output written through the same stderr, exit status
 passed back).  A fork costs milliseconds.
 
 What keeps this equivalent to a fresh process:
@@ -22,7 +22,7 @@ What keeps this equivalent to a fresh process:
 * The child gets the client's environment (numba's configuration is re-read from it:
   ``NUMBA_CACHE_DIR``), working directory, ``sys.argv`` (so the files' ``history``
   names the real command) and default signal handlers; the job itself seeds the global
-  random generators (``nlsph.jobs``), so a served job draws what a fresh one draws.  If the client dies (Snakemake cancels a job), the child is killed.
+  random generators (``nlsph.pipeline.jobs``), so a served job draws what a fresh one draws.  If the client dies (Snakemake cancels a job), the child is killed.
 * The socket is specific to the interpreter, ``PYTHONPATH`` and working directory
   (:func:`socket_path`), so another checkout or environment never reaches it.
 * What the server sets up before forking is third-party state only: its imports,
@@ -54,8 +54,8 @@ import sys
 import time
 import traceback
 
-# the client half (the job's process: delegate, servable, the request format) is nlsph.jobclient
-from .jobclient import ENV, HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_VARS, decode_request
+# the client half (the job's process: delegate, servable, the request format) is nlsph.pipeline.runner.client
+from nlsph.pipeline.runner.client import ENV, HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_VARS, decode_request
 
 #: third-party modules the server imports before it serves (never nlsph's own): what
 #: the experiments use, which are the first jobs of a run
@@ -63,7 +63,7 @@ PRELOAD = ("numpy", "scipy.sparse", "scipy.sparse.linalg", "scipy.linalg", "scip
            "scipy.fft", "scipy.spatial", "scipy.integrate", "scipy.interpolate", "pandas",
            "xarray", "netCDF4", "yaml", "numba", "pyamg")
 #: the project's matplotlib style: a data file (no nlsph code), read by _warm_figure
-STYLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "nlsph.mplstyle")
+STYLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "analysis", "nlsph.mplstyle")
 _MAX_MSG = 1 << 22
 
 
@@ -116,7 +116,7 @@ def _child(req: dict, fds: list[int], closing, closing_fds=()) -> None:
         sys.argv = list(req["argv"])
         if "numba" in sys.modules:       # its config (NUMBA_CACHE_DIR, ...) is read at import
             sys.modules["numba"].core.config.reload_config()
-        from . import jobs
+        from nlsph.pipeline import jobs
 
         jobs.main(sys.argv[1:], startup_offset=float(req.get("client_age_s", 0.0)))
         code = 0
@@ -201,7 +201,7 @@ DEFERRED = ("matplotlib", _use_agg, "matplotlib.text", "matplotlib.axes", "matpl
 
 
 def _draws(req: dict) -> bool:
-    """Whether the request is a figure job (``python -m nlsph.jobs '<spec>'``, role figure)."""
+    """Whether the request is a figure job (``python -m nlsph.pipeline.jobs '<spec>'``, role figure)."""
     import json
 
     try:
@@ -224,7 +224,7 @@ def _deferred(pending: list, t0: float) -> None:
         gc.freeze()
         gc.enable()
     if not pending:
-        print(f"nlsph.jobserver: deferred set-up done {time.monotonic() - t0:.2f} s after start",
+        print(f"nlsph.pipeline.runner.server: deferred set-up done {time.monotonic() - t0:.2f} s after start",
               file=sys.stderr, flush=True)
 
 
@@ -410,7 +410,7 @@ def _launch(cwd: str, pythonpath: str, log: str, idle: float, wait: bool):
     os.makedirs(os.path.dirname(os.path.join(cwd, log)) or ".", exist_ok=True)
     with open(os.path.join(cwd, log), "ab") as fh:
         proc = subprocess.Popen(
-            [sys.executable, "-m", "nlsph.jobserver", path, str(os.getpid()), str(idle)] + (["--wait"] if wait else []),
+            [sys.executable, "-m", "nlsph.pipeline.runner.server", path, str(os.getpid()), str(idle)] + (["--wait"] if wait else []),
             cwd=cwd, env=env, stdin=subprocess.PIPE if wait else subprocess.DEVNULL, stdout=fh, stderr=fh,
             start_new_session=True)
     return path, proc

@@ -1,0 +1,1 @@
+"""Analysis: results into orders, verdicts, timings; the figures' shared style and helpers."""

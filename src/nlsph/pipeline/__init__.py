@@ -1,0 +1,1 @@
+"""The pipeline: registries into jobs, configs, code hashes, freshness, result files and their provenance."""

@@ -1,0 +1,1 @@
+"""Publishing: the summary, the claims, the README blocks, the report and the review of two runs."""
