@@ -590,7 +590,7 @@ def test_save_with_frozen_ticks_draws_what_a_plain_savefig_draws(tmp_path):
 def test_work_precision_figure_tells_every_method_apart():
     # chapter 2 has 16 methods against an 8-colour cycle: beyond it, markers and line
     # styles change, so that no two methods share a colour, a marker and a line style
-    from nlsph.analysis.workprecision_figures import work_precision
+    from nlsph.analysis.plotting import work_precision
 
     n, levels = 17, 3
     t = np.tile(np.logspace(-3, -1, levels), (n, 1))

@@ -233,7 +233,7 @@ def test_stress_boundary_figure_with_and_without_2d_row():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from nlsph.analysis.stress_figures import stress_boundary as fig_fn
+    from nlsph.ch4.figures import stress_boundary as fig_fn
     eps, eps2 = [0.5, 1e-3], [1e-1, 1e-4]
     one = np.ones((2, 1, 2))
     ds = xr.Dataset({k: (("method", "delta", "eps"), one) for k in ("condition", "inverse_norm", "matrix_norm", "error")},

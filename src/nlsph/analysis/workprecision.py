@@ -14,7 +14,7 @@ Every ``work_precision_<block>`` experiment returns a Dataset with dimensions
 Times are taken inside the job around the computation only (no start-up, no JIT:
 callers warm up first).  This module turns those Datasets into the tables
 ``work_precision`` and ``time_to_error``; figures are in
-:mod:`nlsph.analysis.workprecision_figures`.
+:func:`nlsph.analysis.plotting.work_precision`.
 """
 
 from __future__ import annotations

@@ -97,3 +97,106 @@ def fig2_4(ds):
 def fig2_5(ds):
     """Figure 2.5: Model I (one-sided B-spline) against Model II, per AC path; m1/m2 as in the thesis."""
     return _figure("fig2_5", ds)
+
+
+# --- stress tests (beyond the thesis): one figure per stress experiment
+STRESS_LS = {"I": "-", "II": "--"}
+STRESS_MARK = ["o", "s", "^", "v", "D", "x"]
+
+
+def stress_cfl(ds):
+    """Left: critical dt/dt_bound against N (step matrix, positivity, blow-up within T).
+    Right: max|U^n| against steps at the doubling ratios (finest N, delta = h^2 and fixed)."""
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    ax = axes[0]
+    for m in ds.model.values:
+        for k, hz in enumerate(ds.horizon.values):
+            ax.loglog(ds.N, ds.ratio_linear.sel(model=m, horizon=hz), STRESS_LS[m], marker=STRESS_MARK[k],
+                      label=f"Model {m}, {hz}")
+            ax.loglog(ds.N, ds.ratio_positivity.sel(model=m, horizon=hz), STRESS_LS[m], marker=STRESS_MARK[k],
+                      alpha=0.35, lw=0.8)
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set(xlabel="N", ylabel=r"critical $\Delta t / \Delta t_{\rm bound}$",
+           title="step matrix (solid marks); positivity of diagonal (faint)")
+    ax.legend(fontsize=6, ncol=2)
+    for ax, hz in zip(axes[1:], [ds.horizon.values[-1], ds.horizon.values[0]]):
+        for m in ds.model.values:
+            for j, r in enumerate(ds.ratio.values):
+                y = ds.max_norm.sel(model=m, horizon=hz, ratio=r).values
+                ok = np.isfinite(y)
+                if ok.sum() < 2 or j % 2:
+                    continue
+                ax.semilogy(np.flatnonzero(ok), y[ok], STRESS_LS[m], lw=1,
+                            color=plt.cm.viridis(j / max(1, ds.sizes["ratio"] - 1)),
+                            label=f"{m}: {r:g}" if m == ds.model.values[0] or j == 0 else None)
+        ax.axhline(10.0, color="r", lw=0.6, ls=":")
+        ax.set(xlabel="step n", ylabel=r"$\max_j |U_j^n|$",
+               title=f"{hz}, N = {int(ds.N[-1])}: ratios (I solid, II dashed)")
+        ax.legend(fontsize=6, ncol=2)
+    return fig
+
+
+def stress_long_time(ds):
+    """Error at T against T for each (model, horizon), with the Lemma 2/6 bound (1 + dt||c'||)^n e(1)."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for m in ds.model.values:
+        for k, hz in enumerate(ds.horizon.values):
+            e = ds.error.sel(model=m, horizon=hz)
+            ok = ds.unstable_step.sel(model=m, horizon=hz).values < 0
+            axes[0].semilogy(ds["T"][ok], e[ok], STRESS_LS[m], marker=STRESS_MARK[k], label=f"Model {m}, {hz}")
+            b = ds.growth_bound.sel(model=m, horizon=hz)
+            axes[0].semilogy(ds["T"], e[0] * b / b[0], STRESS_LS[m], color="0.6", lw=0.6)
+            y = ds.max_norm.sel(model=m, horizon=hz).values
+            f = np.isfinite(y)
+            axes[1].semilogy(np.flatnonzero(f), y[f], STRESS_LS[m], label=f"Model {m}, {hz}")
+    axes[0].set(xlabel="T", ylabel="max error at T (runs without blow-up)",
+                title=r"grey: $e(1)\,(1+\Delta t\|c'\|)^n$ (Lemmas 2, 6)")
+    axes[1].axhline(10.0, color="r", lw=0.6, ls=":")
+    axes[1].set(xlabel="step n", ylabel=r"$\max_j |U_j^n|$", title=f"T = {float(ds['T'][-1]):g} run")
+    axes[0].legend(fontsize=6)
+    axes[1].legend(fontsize=6)
+    return fig
+
+
+def stress_disorder(ds):
+    """Error against h per perturbation amplitude (mean over seeds), one panel per (model, horizon)."""
+    pairs = [(m, hz) for m in ds.model.values for hz in ds.horizon.values]
+    fig, axes = plt.subplots(1, len(pairs), figsize=(3.6 * len(pairs), 3.6), squeeze=False)
+    for ax, (m, hz) in zip(axes[0], pairs):
+        for k, a in enumerate(ds.amplitude.values):
+            e = ds.error.sel(model=m, horizon=hz, amplitude=a)
+            ax.loglog(ds.h, e.mean("seed"), marker=STRESS_MARK[k], label=f"a = {a:g}h")
+        reference_slope(ax, ds.h.values, ds.error.sel(model=m, horizon=hz).isel(amplitude=0, seed=0).values, 1.0)
+        ax.set(xlabel="h", ylabel="max error", title=f"Model {m}, {hz}")
+        ax.legend(fontsize=6)
+    return fig
+
+
+def stress_horizon(ds):
+    """Error against h for delta = h^2/10 and delta = 1 (local and nonlocal sources)."""
+    fig, axes = plt.subplots(1, ds.sizes["model"], figsize=(5 * ds.sizes["model"], 4), squeeze=False)
+    for ax, m in zip(axes[0], ds.model.values):
+        for k, c in enumerate(ds.case_kind.values):
+            ax.loglog(ds.h, ds.error.sel(model=m, case_kind=c), marker=STRESS_MARK[k], label=str(c))
+        reference_slope(ax, ds.h.values, ds.error.sel(model=m).isel(case_kind=0).values, 1.0)
+        ax.set(xlabel="h", ylabel="max error", title=f"Model {m}")
+        ax.legend(fontsize=6)
+    return fig
+
+
+def stress_viscosity(ds):
+    """Left: error against h per mu; right: constant-c overshoot against mu/|c|."""
+    fig, axes = plt.subplots(1, ds.sizes["horizon"] + 1, figsize=(4.2 * (ds.sizes["horizon"] + 1), 3.8))
+    for ax, hz in zip(axes, ds.horizon.values):
+        for k, mu in enumerate(ds.mu.values):
+            ax.loglog(ds.h, ds.error.sel(horizon=hz, mu=mu), marker=STRESS_MARK[k % len(STRESS_MARK)],
+                      label=rf"$\mu = {float(ds.mu_factor[k]):g}\,\|c-b\|$")
+        ax.set(xlabel="h", ylabel="max error", title=f"Model II (2.21), {hz}")
+        ax.legend(fontsize=6)
+    ax = axes[-1]
+    for s in ds.scheme.values:
+        ax.plot(ds.mu_factor, ds.overshoot.sel(scheme=s), marker=STRESS_MARK[int(s) - 1], label=f"scheme {int(s)}")
+    ax.set(xlabel=r"$\mu / |c|$", ylabel="overshoot past [min u0, max u0]",
+           title="constant c = 0.7: maximum principle")
+    ax.legend(fontsize=6)
+    return fig

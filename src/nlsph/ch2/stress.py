@@ -120,16 +120,6 @@ def first_unstable_ratio(model: str, scheme: int, N: int, R_of_h, T: float, loca
     return lo, hi, tried
 
 
-def upwind_weight_sum(N: int, R: float, code: int = 0) -> float:
-    """sum_k W^L_{k,j} on the uniform grid (eq. 2.5): about (ln(R/h) + 0.58)/R for the singular kernel."""
-    from .schemes import model1_weights
-    h = 2.0 * math.pi / N
-    xe = h * np.arange(-N, 2 * N, dtype=float)
-    W = np.empty(N)
-    L = model1_weights(xe, N, 1, R, code, W)
-    return float(W[:L].sum())
-
-
 def growth_bound(dt: float, n: int) -> float:
     """(1 + dt ||c'||_inf)^n, the amplification bound of Lemmas 2 and 6."""
     return (1.0 + dt * C_PRIME) ** n

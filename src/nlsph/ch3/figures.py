@@ -115,3 +115,28 @@ def fig3_spectral(ds):
     axs[1].set(xlabel="$\\delta_j$ ($N_j = N_0 2^j$)", ylabel="relative error", title="joint path")
     axs[1].legend(fontsize=7)
     return fig
+
+
+# --- stress tests (beyond the thesis): one figure per stress experiment
+STRESS_MARK = ["o", "s", "^", "v", "D", "x"]
+
+
+def stress_coercivity(ds):
+    """min |lam| and the Navier error against N delta, half disk against full disk."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for kn, kern in enumerate(ds.kernel.values):
+        for g, ls in (("half_disk", "-"), ("full_disk", "--")):
+            for N in ds.N.values:
+                s = ds.sel(gradient=g, kernel=kern, N=N)
+                x = N * ds.delta.values
+                axes[0].loglog(x, s.coercivity, ls, marker=STRESS_MARK[kn], color=plt.cm.viridis(kn / max(1, ds.sizes["kernel"])),
+                               label=f"{g}, {kern}" if N == ds.N.values[0] else None, lw=0.8)
+                axes[1].loglog(x, s.navier_error, ls, marker=STRESS_MARK[kn],
+                               color=plt.cm.viridis(kn / max(1, ds.sizes["kernel"])), lw=0.8,
+                               label=f"{g}, {kern}" if N == ds.N.values[0] else None)
+    axes[0].set(xlabel=r"$N\delta$", ylabel=r"$\min_{\xi \ne 0} |\lambda(\xi)|$",
+                title="Theorem 7: half disk (solid) vs full disk (dashed)")
+    axes[1].set(xlabel=r"$N\delta$", ylabel="Navier relative L2 error (broadband f)")
+    axes[0].legend(fontsize=6)
+    axes[1].legend(fontsize=6)
+    return fig

@@ -41,11 +41,11 @@ CHAPTERS = [Chapter(
         Experiment("stress_coercivity",
                    tables=(Table("stress_coercivity", "nlsph.analysis.stability:table",
                                  "stress_coercivity: verdicts (issue 12 stress test)"),),
-                   figures=(Figure("fig_stress_coercivity", "nlsph.analysis.stress_figures:stress_coercivity",
+                   figures=(Figure("fig_stress_coercivity", "nlsph.ch3.figures:stress_coercivity",
                                    "Theorem 7: min |lambda| and the Navier error against N delta, half-disk "
                                    "against full-disk gradient (constant kernel: full disk breaks)."),)),
         Experiment("work_precision_ch3",
-                   figures=(Figure("work_precision_ch3", "nlsph.analysis.workprecision_figures:work_precision",
+                   figures=(Figure("work_precision_ch3", "nlsph.analysis.plotting:work_precision",
                                    "Work-precision (chapter 3 Fourier solves): error against the median wall time of the "
                                    "computation per method, the baseline dashed; see tables work_precision "
                                    "and time_to_error."),)),

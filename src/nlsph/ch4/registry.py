@@ -43,13 +43,13 @@ CHAPTERS = [
                                Table("stability", "nlsph.analysis.stability:stability",
                                      "Stress tests of numerical stability (issue 12): every verdict",
                                      inputs=STRESS)),
-                       figures=(Figure("fig_stress_boundary", "nlsph.analysis.stress_figures:stress_boundary",
+                       figures=(Figure("fig_stress_boundary", "nlsph.ch4.figures:stress_boundary",
                                        "Section 4.1: condition number, ||M^-1|| and error against the end-node "
                                        "distance from the wall; Morris (no cap) ill-conditioned like 1/distance. "
                                        "Bottom row, §4.2.1 hole in 2D: condition estimate, GMRES iterations and "
                                        "error against the distance of a ring of nodes from the circle."),)),
         Experiment("work_precision_ch4_1d",
-                   figures=(Figure("work_precision_ch4_1d", "nlsph.analysis.workprecision_figures:work_precision",
+                   figures=(Figure("work_precision_ch4_1d", "nlsph.analysis.plotting:work_precision",
                                    "Work-precision (1D Dirichlet methods): error against the median wall time of the "
                                    "computation per method, the baseline dashed; see tables work_precision "
                                    "and time_to_error."),)),
@@ -81,7 +81,7 @@ CHAPTERS = [
                                 Figure("fig4_2d_maps", F2 + "fig4_2d_maps",
                                        "§4.2.1: maps of u_delta,h - u around the hole."))),
         Experiment("work_precision_ch4_2d",
-                   figures=(Figure("work_precision_ch4_2d", "nlsph.analysis.workprecision_figures:work_precision",
+                   figures=(Figure("work_precision_ch4_2d", "nlsph.analysis.plotting:work_precision",
                                    "Work-precision (2D Dirichlet methods): error against the median wall time of the "
                                    "computation per method, the baseline dashed; see tables work_precision "
                                    "and time_to_error."),)),

@@ -19,19 +19,12 @@ Only modification times change; contents are never touched.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import time
 from pathlib import Path
 
-
-def sha256(path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
+from nlsph.pipeline.io import sha256
 
 
 def write_stamp(stamp_file, stamp: str, outputs, timing: dict | None = None) -> None:

@@ -11,7 +11,6 @@ ACDD-1.3 global attributes next to this project's provenance attributes, and a
 from __future__ import annotations
 
 import datetime as _dt
-import importlib
 import importlib.metadata as _md
 import json
 import os
@@ -381,22 +380,6 @@ def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
     return path
 
 
-def run_experiment(module: str, cfg: dict, output, *, experiment: str, inputs=(),
-                   code_hash: str | None = None) -> Path:
-    """Import ``module``, call ``run(cfg[, inputs])`` and write the Dataset atomically.
-
-    This is the single entry point behind every experiment rule; ``code_hash``, when
-    given, is recorded in the file (:func:`write_netcdf`).
-    """
-    mod = importlib.import_module(module)
-    t0 = time.perf_counter()
-    ds = mod.run(cfg, *([list(inputs)] if inputs else []))
-    wall = time.perf_counter() - t0
-    command = f"{shlex.join(sys.argv)}: nlsph.pipeline.io.run_experiment({module!r}, output={str(output)!r})"
-    return write_netcdf(ds, output, experiment=experiment, cfg=cfg, wall_time=wall,
-                        command=command, code_hash=code_hash)
-
-
 def open_result(path):
     """Open a result file fully into memory (figures and tables never keep files open)."""
     import xarray as xr
@@ -404,3 +387,24 @@ def open_result(path):
     # units "s" must stay plain floats, not timedelta64
     with xr.open_dataset(path, engine="netcdf4", decode_timedelta=False) as ds:
         return ds.load()
+
+
+#: Folders of a results tree that hold no experiment's result (tables, timings, logs).
+NON_RESULT_DIRS = frozenset({"tables", "benchmarks", "logs", "stamps"})
+
+
+def result_files(results) -> list[Path]:
+    """The result files ``<chapter>/<name>.nc`` under ``results``, sorted."""
+    root = Path(results)
+    return [p for p in sorted(root.glob("*/*.nc")) if p.parent.name not in NON_RESULT_DIRS]
+
+
+def sha256(path) -> str:
+    """SHA-256 of the file at ``path`` (hex)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()

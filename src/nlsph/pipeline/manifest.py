@@ -11,14 +11,13 @@ manifest. :func:`stale` names the files whose code hash is not the current one.
 from __future__ import annotations
 
 import argparse
-import hashlib
 import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
-from nlsph.pipeline.io import atomic_write
+from nlsph.pipeline.io import atomic_write, result_files, sha256
 
-__all__ = ["COLUMNS", "PROVENANCE", "result_files", "manifest_rows", "write_manifest", "stale",
+__all__ = ["COLUMNS", "PROVENANCE", "manifest_rows", "write_manifest", "stale",
            "main"]
 
 #: Columns of MANIFEST.tsv, in order.
@@ -27,21 +26,6 @@ COLUMNS = ("path", "experiment", "git_commit", "code_hash", "sha256", "git_dirty
 PROVENANCE = ("experiment", "thesis", "thesis_reproduces", "git_commit", "git_dirty",
               "config_json", "package_versions", "wall_time_s", "created", "host_cpus",
               "host_cpu")
-_SKIP_DIRS = {"tables", "benchmarks", "logs"}
-
-
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-def result_files(results) -> list[Path]:
-    """The result files ``<chapter>/<name>.nc`` under ``results``, sorted."""
-    root = Path(results)
-    return [p for p in sorted(root.glob("*/*.nc")) if p.parent.name not in _SKIP_DIRS]
 
 
 def manifest_rows(results) -> list[dict[str, str]]:
@@ -75,7 +59,7 @@ def manifest_rows(results) -> list[dict[str, str]]:
     for path in result_files(root):
         row = dict.fromkeys(COLUMNS, "")
         row["path"] = path.relative_to(root.parent).as_posix()
-        row["sha256"] = _sha256(path)
+        row["sha256"] = sha256(path)
         try:
             with netCDF4.Dataset(path, "r") as nc:
                 attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}

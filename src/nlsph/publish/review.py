@@ -90,7 +90,6 @@ ATOL_ORDER = 1e-4
 #: Columns of a rate table that are per level or per fit, never part of a series key.
 RATE_COLUMNS = ("level", "x_name", "x", "error", "observed_order", "lsq_order",
                 "expected_order", "window_low", "window_high", "pass")
-_SKIP_DIRS = {"tables", "benchmarks", "logs"}
 
 
 @dataclass
@@ -308,11 +307,9 @@ def compare_rate_tables(experiment: str, df_a: pd.DataFrame, df_b: pd.DataFrame,
 
 def _results(root: Path) -> dict[str, Path]:
     """experiment name -> ``<chapter>/<name>.nc`` under ``root``."""
-    out = {}
-    for p in sorted(root.glob("*/*.nc")):
-        if p.parent.name not in _SKIP_DIRS:
-            out[p.relative_to(root).as_posix()] = p
-    return out
+    from nlsph.pipeline.io import result_files
+
+    return {p.relative_to(root).as_posix(): p for p in result_files(root)}
 
 
 def _tables(root: Path) -> dict[str, Path]:

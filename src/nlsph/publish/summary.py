@@ -38,7 +38,6 @@ __all__ = ["COLUMNS", "job", "fitted_series", "build_summary", "write_summary", 
 #: Columns of summary.csv, in order.
 COLUMNS = ("chapter", "experiment", "series", "claim", "expected_order", "order_all",
            "order_finest3", "n_levels", "window", "verdict", "wall_time_s")
-_SKIP_DIRS = {"tables", "benchmarks", "logs"}
 BLOCK_RE = re.compile(r"(<!-- BEGIN generated:(?P<name>[\w.-]+) -->\n)(?P<body>.*?)"
                       r"(<!-- END generated:(?P=name) -->)", re.S)
 
@@ -67,8 +66,9 @@ def _title(md_path: Path) -> str:
 
 def _chapters(results: Path) -> dict[str, tuple[str, Path]]:
     """experiment -> (chapter, path of its netCDF result)."""
-    return {p.stem: (p.parent.name, p) for p in sorted(results.glob("*/*.nc"))
-            if p.parent.name not in _SKIP_DIRS}
+    from nlsph.pipeline.io import result_files
+
+    return {p.stem: (p.parent.name, p) for p in result_files(results)}
 
 
 def _wall_time(path: Path | None) -> float:
@@ -520,11 +520,12 @@ class InlineValues(dict):
 
     def nc(self, name: str):
         if name not in self._nc:
-            hits = [p for p in self.results.glob(f"*/**/{name}.nc") if p.parts[len(self.results.parts)] not in _SKIP_DIRS]
+            from nlsph.pipeline.io import NON_RESULT_DIRS, open_result
+
+            hits = [p for p in self.results.glob(f"*/**/{name}.nc")
+                    if p.parts[len(self.results.parts)] not in NON_RESULT_DIRS]
             if len(hits) != 1:
                 raise ValueError(f"result {name!r}: {len(hits)} files match under {self.results}")
-            from nlsph.pipeline.io import open_result
-
             self._nc[name] = open_result(hits[0])
         return self._nc[name]
 

@@ -91,12 +91,6 @@ def b_delta(x, delta, kernel: Kernel):
     return 2.0 / (d + delta) ** 2 * kernel.moment(1, d, delta, delta)
 
 
-def exterior_mass(x, delta, kernel: Kernel):
-    """int_{B_delta(x) \\ Omega} w_delta(x, y) dy."""
-    d = np.minimum(_dist(x), delta)
-    return kernel.moment(0, d, delta, delta)
-
-
 def morris_coefficient(x, delta, kernel: Kernel):
     """F_delta u(x) / u(x) of (4.6): (1/d) int_{B\\Omega} |p(x) - y| w_delta dy (infinite at d = 0)."""
     d = np.minimum(_dist(x), delta)
