@@ -17,6 +17,13 @@ sys.path.insert(0, str(REPO / "src"))
 
 # `snakemake --report`: runs nothing; only it reads the captions' verdicts (common.smk)
 REPORT = any(a == "--report" or a.startswith("--report=") for a in sys.argv)
+if REPORT:
+    # Snakemake's run records (job start and end times) live in .snakemake/, which a
+    # clone does not have: the report then warns once per output file (about 360
+    # lines) and shows every result all the same. One line says it instead.
+    from nlsph.publish.report import quiet_missing_metadata
+
+    quiet_missing_metadata()
 
 # The job server (below) imports its libraries while the workflow is parsed; it is put
 # to work only if the run turns out to be local (onstart), and exits otherwise.

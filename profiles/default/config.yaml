@@ -10,6 +10,8 @@ rerun-incomplete: true
 # Freshness is decided from content (nlsph.pipeline.freshness.reconcile dates every output newer
 # than its inputs when fresh, older when stale), so Snakemake acts on those dates alone:
 # no checksum shortcut for inputs (it would keep a stale job whose sources are unchanged)
-# and no params trigger (report captions are params that follow the tables).
+# and no trigger from Snakemake's own run records in .snakemake/metadata (a clone has
+# none, so every dry run would end with "N jobs have missing provenance/metadata"):
+# a change of code, config or inputs changes the job's stamp, and that re-dates it.
 max-checksum-file-size: 0
-rerun-triggers: [mtime, input, code, software-env]
+rerun-triggers: [mtime]

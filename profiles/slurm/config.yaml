@@ -27,4 +27,4 @@ slurm-keep-successful-logs: true
 # no checksum shortcut for inputs (it would keep a stale job whose sources are unchanged)
 # and no params trigger (report captions are params that follow the tables).
 max-checksum-file-size: 0
-rerun-triggers: [mtime, input, code, software-env]
+rerun-triggers: [mtime]   # as profiles/default: freshness comes from the stamps
