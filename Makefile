@@ -7,7 +7,7 @@ CORES  ?= 2
 # the whole configuration of a run: `make figures CONFIG=my.yaml` (no fallback to config.yaml)
 CONFIG ?= config/config.yaml
 
-.PHONY: help env figures quick test test-slow lint benchmark review report readme clean test-slurm
+.PHONY: help env figures quick test test-slow lint benchmark review report report-screenshot readme clean test-slurm
 
 help:  ## this list
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 16
@@ -63,6 +63,9 @@ endif
 
 report: $(STAMP)  ## report.html from the archive (recomputes nothing)
 	$(BIN)/snakemake --configfile $(CONFIG) --report report.html
+
+report-screenshot: report  ## report.html's first screen in headless Chromium (build/report-first-screen.png)
+	$(BIN)/python workflow/scripts/report_screenshot.py report.html build/report-first-screen.png
 
 readme: $(STAMP)  ## rewrite the README's generated blocks from results/ (--check: make test)
 	$(BIN)/python workflow/scripts/update_readme.py
