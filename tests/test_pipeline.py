@@ -98,10 +98,16 @@ def test_chapter_summaries_and_their_experiments_go_first(tmp_path):
         if m and rule:
             prio[rule] = int(m.group(1))
     first = {r for r, p in prio.items() if p > 0}
-    ch3 = {"symbol_bounds", "stokes_steady", "stokes_unsteady", "helmholtz", "navier_steady", "navier_dynamic",
-           "lemma15_kernel", "spectral_modes"}
-    ch2 = {"model1_fixed", "model1_ac", "model2_fixed", "model2_ac", "model_comparison"}
-    assert first == {"benchmark_ch2", "benchmark_ch3", "benchmark_ch4_2d", "dirichlet_2d"} | ch2 | ch3
+    quick = load_config()
+    expected = set()
+    for ch in chapters().values():                # each chapter summary and the experiments it reads
+        configured = [e.name for e in ch.experiments if e.name in quick.get(ch.block, {})]
+        for s in ch.summaries:
+            ins = [i for i in (s.inputs or configured) if i in configured]
+            if ins:
+                expected |= {s.name, *ins}
+    # level experiments: only the merge job (the experiment's name) reads as the summary's input
+    assert first == expected
     assert "rule summary:" in out and "rule manifest:" in out      # planned, at priority 0 (not printed)
 
 
@@ -224,11 +230,28 @@ def test_up_to_date_after_a_run(quick_run):
     assert dry(quick_run) == {}
 
 
+def _figures_drawn_in(module: str) -> set[str]:
+    """The figure rules whose function lives in ``module`` (a file under src/nlsph/)."""
+    name = "nlsph." + module.removesuffix(".py").replace("/", ".")
+    out = set()
+    for ch in chapters().values():
+        for e in ch.experiments:
+            for f in e.figures:
+                if f.function.partition(":")[0] == name:
+                    out.add(f"figure_{f.name}" if f.name in {x.name for x in ch.experiments} else f.name)
+    return out
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("module,expected", [
     # a figure-only module: its figures, no experiment
-    ("ch2/figures.py", {"fig2_1", "fig2_2", "fig2_3", "fig2_4", "fig2_5"}),
+    ("ch2/figures.py", _figures_drawn_in("ch2/figures.py")),
     ("ch4/dirichlet1d/figures.py", {"fig4_error", "fig4_profile", "fig4_stability", "fig4_truncation"}),
+    # the job runner, the job entry point and the netCDF writer change no number: nothing reruns
+    ("pipeline/runner/server.py", set()),
+    ("pipeline/runner/client.py", set()),
+    ("pipeline/jobs.py", set()),
+    ("pipeline/io.py", set()),
     # one chapter-3 experiment: it, its table, its figure, the chapter summary; not navier_dynamic
     ("ch3/experiments/navier_steady.py", {"navier_steady", "table_navier_steady", "fig3_navier",
                                           "benchmark_ch3", "summary", "manifest"}),
@@ -239,7 +262,7 @@ def test_up_to_date_after_a_run(quick_run):
 ])
 def test_edit_reruns_exactly_the_jobs_that_import_it(quick_run, module, expected):
     with edited(quick_run / "src/nlsph" / module):
-        assert set(dry(quick_run)) == expected | {"all"}
+        assert set(dry(quick_run)) == (expected | {"all"} if expected else set())
     assert dry(quick_run) == {}
 
 
