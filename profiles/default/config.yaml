@@ -15,3 +15,7 @@ rerun-incomplete: true
 # a change of code, config or inputs changes the job's stamp, and that re-dates it.
 max-checksum-file-size: 0
 rerun-triggers: [mtime]
+# `snakemake --report`: open on the description and the claims (workflow/report/metadata.yaml),
+# not on the rule graph
+report-metadata: workflow/report/metadata.yaml
+report-stylesheet: workflow/report/style.css
