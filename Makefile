@@ -32,7 +32,7 @@ test: $(STAMP)  ## the test suite (fast tier and the quick DAG end to end)
 test-slow: $(STAMP)  ## the slow tier of the test suite
 	$(BIN)/python -m pytest -m slow
 
-# Opt-in, not in .ci/run: needs root on Debian 12 and ~20 min (whole quick config); workflow/notes/slurm.md
+# Opt-in, not in .ci/run: needs root on Debian 12 and ~20 min (whole quick config); docs/cluster.md
 test-slurm: $(STAMP)  ## a one-node SLURM cluster here runs the quick config via profiles/slurm; must equal a local run
 	bash workflow/slurm/test_slurm.sh
 
@@ -64,7 +64,7 @@ endif
 report: $(STAMP)  ## report.html from the archive (recomputes nothing)
 	$(BIN)/snakemake --configfile $(CONFIG) --report report.html
 
-readme: $(STAMP)  ## rewrite the README's generated blocks from results/ (--check: make test)
+readme: $(STAMP)  ## rewrite the generated tables and values of README.md and docs/*.md from results/ (make test checks them)
 	$(BIN)/python workflow/scripts/update_readme.py
 
 clean:  ## remove build/ (quick runs, benchmarks) and Snakemake's .snakemake/ state; results/ stays

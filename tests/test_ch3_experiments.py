@@ -80,7 +80,7 @@ def test_unsteady_and_dynamic_order_one(results):
             for th in dd.n_angle.values:
                 # Proposition 6 states convergence only; at least first order is measured.  For
                 # lame_lambda = 100 the O(delta^2) phase error of the fast pressure wave still
-                # dominates at these delta, so the fitted order lies between 1 and 2 (README).
+                # dominates at these delta, so the fitted order lies between 1 and 2 (docs/ch3.md).
                 e = dd[var].sel(lame_lambda=ll, n_angle=th).values
                 assert np.all(np.diff(e) < 0)
                 assert lsq_order(dd.delta, e) >= 0.9, (var, ll, th)

@@ -43,3 +43,79 @@ def test_license_and_citation():
     assert thesis["type"] == "thesis" and thesis["year"] == 2021
     assert thesis["institution"]["name"] == "Columbia University"
     assert thesis["authors"][0]["family-names"] == "Lee"
+
+
+# --- the README and docs/: size, and every repository path they name exists
+
+README_MAX_BYTES = 20_000
+#: top-level directories whose paths the documents name (a path is checked where it starts)
+PATH_ROOTS = ("src", "workflow", "results", "config", "figures", "docs", "tests", "profiles")
+PATH_RE = re.compile(r"(?<![\w./<>{}*-])((?:%s)/(?:[^\s`'\"()|,;{]|\{[^{}\s]*\})*)" % "|".join(PATH_ROOTS))
+LINK_RE = re.compile(r"\]\(([^)\s]+)\)")
+
+
+def _documents() -> list[Path]:
+    return [REPO / "README.md", *sorted((REPO / "docs").rglob("*.md"))]
+
+
+def _expand(pattern: str) -> list[str]:
+    """Brace alternatives ``a{b,c}`` -> ``ab``, ``ac`` (nested: expanded left to right)."""
+    m = re.search(r"\{([^{}]*)\}", pattern)
+    if not m:
+        return [pattern]
+    return [p for alt in m[1].split(",") for p in _expand(pattern[:m.start()] + alt + pattern[m.end():])]
+
+
+def _exists(path: str, base: Path = REPO) -> bool:
+    """Whether ``path`` names something in the repository.  Placeholders (``<name>``),
+    ``*``, brace alternatives and optional parts (``[/<level>]``) are patterns; a stem
+    without extension (``figures/fig4_particles_1d``) names the files ``stem.*``."""
+    path = path.split("::")[0].rstrip(".:")             # a pytest node id names its file
+    path = re.sub(r"\[[^\]]*\]", "", path)                 # optional parts: the short variant
+    for alt in _expand(path):
+        glob = re.sub(r"\*+", "*", re.sub(r"<[^<>]*>", "*", alt).replace("…", "*"))
+        if "*" not in glob and (base / glob).exists():
+            continue
+        if any(base.glob(glob.rstrip("/"))) or any(base.glob(glob.rstrip("/") + ".*")):
+            continue
+        return False
+    return True
+
+
+def _named_paths(doc: Path) -> list[str]:
+    text = doc.read_text()
+    paths = [m for m in PATH_RE.findall(text)]
+    for target in LINK_RE.findall(text):
+        if re.match(r"[a-z]+:|#", target):                 # URLs and anchors
+            continue
+        target = target.split("#")[0]
+        rel = (doc.parent / target).resolve()
+        paths.append(str(rel.relative_to(REPO)) if rel.is_relative_to(REPO) else target)
+    return paths
+
+
+def test_documents_name_only_paths_that_exist():
+    """Every path the README and docs/*.md name (``src/...``, ``results/...``, a relative
+    link, ...) exists in the repository, so a reader never follows a dead one."""
+    missing = [f"{doc.relative_to(REPO)}: {p}" for doc in _documents() for p in _named_paths(doc)
+               if not _exists(p)]
+    assert not missing, "paths that do not exist:\n" + "\n".join(missing)
+
+
+def test_path_check_catches_a_dead_path(tmp_path):
+    (tmp_path / "src" / "a").mkdir(parents=True)
+    (tmp_path / "src" / "a" / "b.py").write_text("")
+    (tmp_path / "figures").mkdir()
+    (tmp_path / "figures" / "f_1d.pdf").write_text("")
+    assert _exists("src/a/b.py", tmp_path) and _exists("src/<pkg>/b.py", tmp_path)
+    assert _exists("src/a/{b,b}.py", tmp_path) and _exists("figures/f_{1d}", tmp_path)
+    assert not _exists("src/a/c.py", tmp_path) and not _exists("src/a/{b,c}.py", tmp_path)
+    assert PATH_RE.findall("see `workflow/rules/ch3.smk`, not ../src/x") == ["workflow/rules/ch3.smk"]
+    assert PATH_RE.findall("`results/t/{a,b}.{csv,md}`, and") == ["results/t/{a,b}.{csv,md}"]
+    assert _exists("src/a/b.py::test_x[1]", tmp_path)
+
+
+def test_readme_is_short():
+    """The README is read in five minutes: at most 20 kB; the details live in docs/."""
+    size = len((REPO / "README.md").read_bytes())
+    assert size <= README_MAX_BYTES, f"README.md is {size} bytes (at most {README_MAX_BYTES})"

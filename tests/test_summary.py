@@ -127,10 +127,33 @@ def test_update_readme_script_check(results, tmp_path):
     assert run_script("--readme", readme, "--results", results, "--check").returncode == 0
 
 
-def test_repository_readme_matches_archive():
-    """The README's generated blocks agree with the archived results."""
-    out = run_script("--readme", REPO / "README.md", "--results", REPO / "results", "--check")
+def test_repository_documents_match_archive():
+    """The generated blocks and inline values of README.md and docs/*.md agree with the
+    archived results (the script's default documents)."""
+    out = run_script("--results", REPO / "results", "--check")
     assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_update_readme_script_updates_every_document_it_is_given(results, tmp_path):
+    summary.write_summary(results)
+    docs = [tmp_path / "README.md", tmp_path / "ch9.md"]
+    for doc in docs:
+        doc.write_text(README)
+    out = run_script(*docs, "--results", results, "--check")
+    assert out.returncode == 1 and all(str(doc) in out.stderr for doc in docs)
+    assert run_script(*docs, "--results", results).returncode == 0
+    assert all("stale text" not in doc.read_text() for doc in docs)
+
+
+def test_default_documents_are_the_readme_and_docs():
+    sys.path.insert(0, str(SCRIPT.parent))
+    try:
+        import update_readme
+    finally:
+        sys.path.remove(str(SCRIPT.parent))
+    names = [p.relative_to(REPO).as_posix() for p in update_readme.documents()]
+    assert names[0] == "README.md" and "docs/ch2.md" in names and "docs/ch4.md" in names
+    assert not any(n.startswith("docs/notes/") for n in names)
 
 
 def test_inline_values_are_recomputed(results):

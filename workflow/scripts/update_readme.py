@@ -1,11 +1,13 @@
-"""Rewrite the generated blocks of README.md from the results.
+"""Rewrite the generated blocks of README.md and docs/*.md from the results.
 
-    python workflow/scripts/update_readme.py [--readme README.md] [--results results] [--check]
+    python workflow/scripts/update_readme.py [FILE ...] [--results results] [--check]
 
 Every block between ``<!-- BEGIN generated:NAME -->`` and ``<!-- END generated:NAME -->``
-is replaced by ``nlsph.publish.summary.render_block(NAME, results)``; text outside the blocks
-is never touched. ``--check`` writes nothing and exits with 1 (printing a diff) when
-the README differs from what the results give.
+is replaced by ``nlsph.publish.summary.render_block(NAME, results)``, and every inline
+value ``<!--v EXPR -->...<!--/v-->`` by what EXPR gives; text outside the markers is
+never touched.  Without FILE (or ``--readme FILE``), the documents are README.md and
+every docs/*.md of the repository.  ``--check`` writes nothing and exits with 1
+(printing a diff) when a document differs from what the results give.
 """
 import argparse
 import difflib
@@ -14,32 +16,45 @@ from pathlib import Path
 
 from nlsph.publish.summary import update_blocks
 
+REPO = Path(__file__).resolve().parents[2]
+
+
+def documents(root: Path = REPO) -> list[Path]:
+    """The documents with generated text: README.md and docs/*.md (not docs/notes/)."""
+    return [root / "README.md", *sorted((root / "docs").glob("*.md"))]
+
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--readme", type=Path, default=Path("README.md"))
-    parser.add_argument("--results", type=Path, default=Path("results"))
+    parser.add_argument("files", nargs="*", type=Path,
+                        help="documents to update (default: README.md and docs/*.md)")
+    parser.add_argument("--readme", type=Path, action="append", default=[],
+                        help="a document to update (repeatable; same as FILE)")
+    parser.add_argument("--results", type=Path, default=REPO / "results")
     parser.add_argument("--check", action="store_true",
-                        help="exit 1 when the README is not up to date; write nothing")
+                        help="exit 1 when a document is not up to date; write nothing")
     args = parser.parse_args(argv)
-    old = args.readme.read_text()
-    try:
-        new = update_blocks(old, args.results)
-    except ValueError as exc:
-        print(f"{args.readme}: {exc}", file=sys.stderr)
-        return 2
-    if args.check:
-        if new != old:
+    files = [*args.files, *args.readme] or documents()
+    status = 0
+    for path in files:
+        old = path.read_text()
+        try:
+            new = update_blocks(old, args.results)
+        except ValueError as exc:
+            print(f"{path}: {exc}", file=sys.stderr)
+            status = max(status, 2)
+            continue
+        if new == old:
+            continue
+        if args.check:
             sys.stdout.writelines(difflib.unified_diff(
                 old.splitlines(keepends=True), new.splitlines(keepends=True),
-                f"{args.readme} (as is)", f"{args.readme} (from {args.results})"))
-            print(f"{args.readme} differs from {args.results}: run "
-                  "workflow/scripts/update_readme.py", file=sys.stderr)
-            return 1
-        return 0
-    if new != old:
-        args.readme.write_text(new)
-    return 0
+                f"{path} (as is)", f"{path} (from {args.results})"))
+            print(f"{path} differs from {args.results}: run make readme", file=sys.stderr)
+            status = max(status, 1)
+        else:
+            path.write_text(new)
+    return status
 
 
 if __name__ == "__main__":

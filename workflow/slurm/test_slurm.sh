@@ -292,9 +292,9 @@ set +e
 python "$HERE/compare_results.py" build/slurm build/slurm-local --rtol "$RTOL" --json "$RUN/log/compare.json"
 rc_cmp=$?
 set -e
-# The record of this run (pass or fail), which the README's SLURM paragraph quotes
+# The record of this run (pass or fail), which docs/cluster.md quotes
 # (make readme): commit, versions, job counts and states, times, the comparison.
-RECORD=$REPO/workflow/notes/slurm-last-run.json
+RECORD=$REPO/docs/notes/slurm-last-run.json
 python - "$RUN/log/compare.json" "$RECORD" <<PY
 import json, subprocess, sys, time
 from importlib.metadata import version

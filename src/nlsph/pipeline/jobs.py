@@ -17,7 +17,7 @@ later parse knows the outputs are what this code and config produce
 interpreter, imports and the job's own module; ``inputs_s``; ``jit_s``, the module's
 ``warm_up(cfg)`` if it has one, which loads its compiled kernels from numba's cache or
 compiles them; ``compute_s``; ``write_s``, and the process' ``cpu_s`` and
-``max_rss_mb``), which is how the per-job overhead is measured (README, job times).
+``max_rss_mb``), which is how the per-job overhead is measured (docs/performance.md, job times).
 The result's ``wall_time_s`` is the computation alone: ``run``/``run_level`` after the
 warm-up, so that a job that compiled (an empty cache, or a kernel edited since the cache
 was written) reports the same computation time as one that loaded.

@@ -299,9 +299,23 @@ def render_block(name: str, results) -> str:
         return _pipeline_wall_time_block(results)
     if name == "ch2-interactions":
         return _ch2_interactions_block(results)
+    if name == "claims":
+        return _claims_block(results)
     raise ValueError(f"unknown README block {name!r} (known: results-at-a-glance, "
                      "series-<experiment>, wall-times, time-to-error, stability, job-times, "
-                     "pipeline-wall-time, ch2-interactions)")
+                     "pipeline-wall-time, ch2-interactions, claims)")
+
+
+def _claims_block(results: Path) -> str:
+    """The claims table: ``claims.md`` of the results (written by the claims job) without
+    its title; empty while the archive has none."""
+    path = results / "claims.md"
+    if not path.exists():
+        return ""
+    lines = path.read_text().splitlines()
+    while lines and (lines[0].startswith("#") or not lines[0].strip()):
+        lines.pop(0)
+    return "\n".join(lines).rstrip("\n") + "\n"
 
 
 def _wall_time_table(results: Path) -> pd.DataFrame:
