@@ -209,7 +209,7 @@ ch3:
     deltas: [0.1, 0.4]
     repeats: 3
 ch4_2d:
-  dirichlet_2d_table:    # §4.2.1 bracket, eps = delta/3, last delta 0.0125 (notes item 25)
+  dirichlet_2d_table:    # §4.2.1 bracket, eps = delta/3, last delta 0.0125 (reading 25)
     deltas: [0.1, 0.05, 0.025, 0.0125]
     eps_ratio: 0.3333333333333333
   dirichlet_2d:          # §4.2.1 solves: proposed (4.10), Morris (4.6), constant (4.5)

@@ -91,7 +91,7 @@ def test_local_source():
 
 
 def test_mu_is_the_sup_norm_of_the_relative_velocity():
-    """mu = ||c - b||_inf (notes item 8), measured on the fields themselves: dense grid plus a
+    """mu = ||c - b||_inf (reading 8), measured on the fields themselves: dense grid plus a
     bounded scalar maximisation of |c_hat|, and the CFL limits of Lemmas 2 and 6 follow from it."""
     import math
 

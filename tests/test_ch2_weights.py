@@ -53,7 +53,7 @@ def test_model1_plain_upwinding_when_delta_below_spacing(kernel):
 
 
 def _bspline_w(z, d):
-    """w^d(z) = -(1/d^2) rho'(z/d) of the cubic B-spline (notes item 4), z > 0."""
+    """w^d(z) = -(1/d^2) rho'(z/d) of the cubic B-spline (reading 4), z > 0."""
     t = z / d
     drho = (2 / 3) * (-3 * t + 2.25 * t * t) if t <= 1 else (-0.5 * (2 - t) ** 2 if t <= 2 else 0.0)
     return -drho / d**2
@@ -78,7 +78,7 @@ def test_model2_renormalisation(kernel, R):
         Nj = np.dot(d, w)
         assert abs(w.sum() / Nj) < 1e-12                 # (2.16), first identity
         # each weight is the cell integral of w^delta over (d_{k-1}, d_k) (the last one up to
-        # delta_bar), from the B-spline of notes item 4 by quadrature; then (2.16)'s second
+        # delta_bar), from the B-spline of reading 4 by quadrature; then (2.16)'s second
         # identity sum d W / N_j = 1 holds by the definition of N_j
         if j % 23 == 0:
             for s, dd, ww in ((1, d_all[0], w_all[0]), (-1, -d_all[1], w_all[1])):

@@ -98,7 +98,7 @@ def test_helmholtz_checks(results):
 
 
 def _b_constant(k):
-    """b(k) = 2 pi int_0^1 w r J_1(kr) dr for the constant kernel w = 3/pi (notes item 12),
+    """b(k) = 2 pi int_0^1 w r J_1(kr) dr for the constant kernel w = 3/pi (reading 12),
     by adaptive quadrature (independent of the symbol code)."""
     from scipy.integrate import quad
     from scipy.special import j1

@@ -26,7 +26,7 @@ def test_kernel_satisfies_A1(name):
 @pytest.mark.parametrize("delta", [0.2, 0.05, 0.00625])
 def test_b_delta_closed_forms(delta):
     d = np.linspace(0, delta, 17)
-    # notes item 20: constant kernel
+    # reading 20: constant kernel
     expect = 3 * (delta - d) / (delta**3 * (d + delta))
     assert np.allclose(op.b_delta(d, delta, KERNELS["constant"]), expect, rtol=1e-13, atol=0)
     # linear kernel 12(1 - z): (2/(d+delta)^2) (12/delta^3) [(delta^2 - d^2)/2 - (delta^3 - d^3)/(3 delta)]
@@ -52,7 +52,7 @@ def test_nonlocal_gradient_exact_on_linear_functions_vanishing_at_the_boundary()
     assert np.allclose(op.nonlocal_gradient(lambda y: 2.5 * y, x, delta), 2.5, rtol=1e-14)
     xr = 1 - x
     assert np.allclose(op.nonlocal_gradient(lambda y: 2.5 * (1 - y), xr, delta), -2.5, rtol=1e-14)
-    # modified gradient with data a, b (notes item 22): exact on a + c x
+    # modified gradient with data a, b (reading 22): exact on a + c x
     assert np.allclose(op.nonlocal_gradient(lambda y: 1 + 2.5 * y, x, delta, a=1.0), 2.5)
     assert np.allclose(op.nonlocal_gradient(lambda y: 1 + 2.5 * y, xr, delta, b=3.5), 2.5)
     # not a local derivative on quadratics: G(y^2) = 2(x + delta)/3

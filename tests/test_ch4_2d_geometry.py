@@ -65,7 +65,7 @@ def test_lens_rule_area_and_strip_normalisation():
     _, _, w = geo.lens_rule(x, delta)
     # the closed form loses digits to cancellation for thin lenses (r -> 1 + delta)
     assert np.allclose(w.sum(1), geo.lens_area(r, 1.0, delta), rtol=1e-9, atol=0)
-    # int_I |q_n(y) - y| dy equals the printed far-arc form int_I (t1(s) - t) dy (notes item 24)
+    # int_I |q_n(y) - y| dy equals the printed far-arc form int_I (t1(s) - t) dy (reading 24)
     z1, z2, w, dist = geo.strip_rule(x, delta)
     far = np.sqrt(delta**2 - z2**2) - z1
     assert np.allclose((w * dist).sum(1), (w * far).sum(1), rtol=1e-12)
@@ -119,7 +119,7 @@ def test_grid_weights_near_circle_integrate_quadratics_and_smooth_functions():
 
 
 def _chords(x, delta):
-    """Chord integrals over I_delta(x) (notes item 24) and B_delta(x) ∩ Ω in the frame
+    """Chord integrals over I_delta(x) (reading 24) and B_delta(x) ∩ Ω in the frame
     (t along n, s across), by 1D quadrature in s; independent of geometry.py.
 
     Chords of I run from the circle t0(s) = sqrt(1 - s^2) - |x| to the far arc

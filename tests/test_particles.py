@@ -1,4 +1,4 @@
-"""Particle schemes of the chapter-4 Dirichlet closures (issue 13): exactness, ghosts, cap, orders."""
+"""Particle schemes of the chapter-4 Dirichlet closures (beyond the thesis): exactness, ghosts, cap, orders."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Issue 12: blow-ups end cleanly with a recorded status; rate verdicts cannot hide failure."""
+"""Stress tests: blow-ups end cleanly with a recorded status; rate verdicts cannot hide failure."""
 
 import math
 
@@ -13,7 +13,7 @@ from nlsph.analysis.rates import scatter, series_rows, verdict
 
 
 def test_blowup_ends_cleanly_with_status_and_finite_errors():
-    """The issue's case: Model I, T = 20, c_dt = 4 (29x the Lemma-2 bound e^-20/mu... and 14x that of T = 1)."""
+    """A run far beyond the CFL bound: Model I, T = 20, c_dt = 4 (29x the Lemma-2 bound e^-20/mu... and 14x that of T = 1)."""
     cfg = {"model": "I", "kernel": "singular", "schemes": [1], "delta": 0.2, "N": [40, 80],
            "c_dt": 4.0, "T": 20.0, "allow_unstable": True}
     ds = runs.run(cfg)
@@ -67,7 +67,7 @@ def test_verdict_non_finite_fails_with_reason():
 
 
 def test_verdict_non_monotone_fails():
-    """The issue's Model II at c_dt = 8: errors 0.231, 0.815, 0.061."""
+    """Errors of Model II at c_dt = 8, above its CFL bound: 0.231, 0.815, 0.061."""
     ok, why = verdict(H[:3], [0.231, 0.815, 0.061], 1.0, (0.8, 1.2))
     assert not ok and why == "error not decreasing from level 0 to 1"
 

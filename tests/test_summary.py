@@ -181,15 +181,15 @@ def test_inline_value_errors_name_the_expression(results):
 
 def test_inline_record_reads_a_json_beside_the_results(results):
     # a run outside the archive (make test-slurm) is quoted from the record it wrote
-    note = results.parent / "workflow" / "notes" / "run.json"
+    note = results.parent / "docs" / "notes" / "run.json"
     note.parent.mkdir(parents=True, exist_ok=True)
     note.write_text('{"jobs_completed": 118, "comparison": {"variables": 632}}')
-    text = ('<!--v record("workflow/notes/run.json")["jobs_completed"] -->0<!--/v--> jobs, '
-            '<!--v record("workflow/notes/run.json")["comparison"]["variables"] -->0<!--/v--> variables')
+    text = ('<!--v record("docs/notes/run.json")["jobs_completed"] -->0<!--/v--> jobs, '
+            '<!--v record("docs/notes/run.json")["comparison"]["variables"] -->0<!--/v--> variables')
     plain = summary.INLINE_RE.sub(lambda m: m["body"], summary.update_blocks(text, results))
     assert plain == "118 jobs, 632 variables"
     with pytest.raises(ValueError, match="missing.json"):
-        summary.update_blocks('<!--v record("workflow/notes/missing.json") -->0<!--/v-->', results)
+        summary.update_blocks('<!--v record("docs/notes/missing.json") -->0<!--/v-->', results)
 
 
 def test_pipeline_wall_time_block_says_whether_each_target_is_met(tmp_path):

@@ -4,7 +4,7 @@ cores: 2
 # scheduling round: on the whole DAG that was 26 s of CPU taken from the jobs on these
 # 2 cores. The greedy scheduler respects the same dependencies and resources at a
 # fraction of the cost. (The rounds themselves are kept from multiplying by
-# nlsph.pipeline.runner.patches; workflow/notes/speed.md, section 10.)
+# nlsph.pipeline.runner.patches; docs/notes/speed.md, section 10.)
 scheduler: greedy
 rerun-incomplete: true
 # Freshness is decided from content (nlsph.pipeline.freshness.reconcile dates every output newer

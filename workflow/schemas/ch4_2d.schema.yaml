@@ -33,7 +33,7 @@ properties:
         exclusiveMinimum: 0
         exclusiveMaximum: 1
         default: 0.3333333333333333
-        description: "eps = eps_ratio * delta, x* = (1 + eps, 0) (notes item 25: eps = delta/3)"
+        description: "eps = eps_ratio * delta, x* = (1 + eps, 0) (reading 25: eps = delta/3)"
   dirichlet_2d:
     type: object
     additionalProperties: false

@@ -23,9 +23,9 @@ Writes results/benchmarks/wall_time.csv: run, config, targets, numba cache, medi
 time and its range, the sum of the jobs' own times from their stamps (start-up to output
 written), their CPU seconds and their JIT phases (medians), the number of jobs, the
 repeats, the cores and the CPU (:func:`nlsph.pipeline.io.cpu_model`; rows measured on different
-processors do not compare), the speed target (whole DAG <= 90 s, quick <= 30 s)
-and the commit. The "pipeline wall time"
-block of docs/performance.md is generated from it. The chapters' per-job ``benchmark:`` files stay
+processors do not compare), the target the issue set (whole DAG <= 90 s, quick <= 30 s)
+and the commit. The README's "pipeline
+wall time" block is generated from it. The chapters' per-job ``benchmark:`` files stay
 in the run directories (from the last round).
 """
 import argparse

@@ -5,8 +5,8 @@
 Every block between ``<!-- BEGIN generated:NAME -->`` and ``<!-- END generated:NAME -->``
 is replaced by ``nlsph.publish.summary.render_block(NAME, results)``, and every inline
 value ``<!--v EXPR -->...<!--/v-->`` by what EXPR gives; text outside the markers is
-never touched.  Without FILE (or ``--readme FILE``), the documents are README.md and
-every docs/*.md of the repository.  ``--check`` writes nothing and exits with 1
+never touched.  Without FILE (or ``--readme FILE``), the documents are README.md,
+every docs/*.md of the repository and workflow/report/workflow.rst.  ``--check`` writes nothing and exits with 1
 (printing a diff) when a document differs from what the results give.
 """
 import argparse
@@ -20,14 +20,16 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def documents(root: Path = REPO) -> list[Path]:
-    """The documents with generated text: README.md and docs/*.md (not docs/notes/)."""
-    return [root / "README.md", *sorted((root / "docs").glob("*.md"))]
+    """The documents with generated text: README.md, docs/*.md (not docs/notes/) and the
+    report's workflow page."""
+    return [root / "README.md", *sorted((root / "docs").glob("*.md")),
+            root / "workflow" / "report" / "workflow.rst"]
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("files", nargs="*", type=Path,
-                        help="documents to update (default: README.md and docs/*.md)")
+                        help="documents to update (default: README.md, docs/*.md, workflow/report/workflow.rst)")
     parser.add_argument("--readme", type=Path, action="append", default=[],
                         help="a document to update (repeatable; same as FILE)")
     parser.add_argument("--results", type=Path, default=REPO / "results")

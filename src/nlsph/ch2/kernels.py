@@ -1,7 +1,7 @@
 """Interaction kernels of chapter 2, registered by name.
 
 Every kernel is parameterised by its support radius ``R``: R = delta for the
-singular kernel, R = delta_bar = 2*delta for the B-spline kernels (notes item 4).
+singular kernel, R = delta_bar = 2*delta for the B-spline kernels (reading 4).
 
 Model I (upwind) kernels are one-sided profiles eta(r), r in (0, R), with the
 moment condition int_0^R r eta(r) dr = 1 (thesis eq. 2.4).  Model II kernels are
@@ -22,7 +22,7 @@ from typing import Callable
 
 import numpy as np
 
-# cubic B-spline rho on [0, 2] (notes item 4); rho itself lives in schemes.py (compiled)
+# cubic B-spline rho on [0, 2] (reading 4); rho itself lives in schemes.py (compiled)
 def drho(s):
     """rho'(s) for s >= 0 of the cubic B-spline (thesis section 2.3.2)."""
     s = np.asarray(s, float)

@@ -8,7 +8,7 @@ Config block (see ``workflow/schemas/ch2.schema.yaml``)::
     paths: [4h, sqrt_h, h2] # AC refinement paths, error against the local solution
 
 ``delta`` is the support radius: delta for the singular kernel, delta_bar = 2 delta
-for the B-spline kernels (notes item 4).
+for the B-spline kernels (reading 4).
 """
 
 from __future__ import annotations
@@ -44,7 +44,7 @@ def cfl_limit(model: str, T: float = 1.0, mu: float = sources.MU) -> float:
 
 
 def n_steps(h: float, c_dt: float, T: float) -> int:
-    """n_steps = ceil(T / (c_dt h)) so that the run ends exactly at T (notes item 11)."""
+    """n_steps = ceil(T / (c_dt h)) so that the run ends exactly at T (reading 11)."""
     return int(math.ceil(T / (c_dt * h) - 1e-12))
 
 

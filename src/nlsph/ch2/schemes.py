@@ -106,7 +106,7 @@ def _rho_int(s):
 def moment_cdf(a, R, code):
     """P(a) = int_0^min(a,R) r eta(r) dr of the Model I kernels (P(R) = 1)."""
     a = min(a, R)
-    if code == 0:                      # eta = 1/(R r): r eta = 1/R  (notes item 6)
+    if code == 0:                      # eta = 1/(R r): r eta = 1/R  (reading 6)
         return a / R
     d = 0.5 * R                        # -2 d/dr(rho(r/d)/d): by parts
     s = a / d
@@ -115,7 +115,7 @@ def moment_cdf(a, R, code):
 
 @numba.njit(cache=True, error_model="numpy")
 def antisym_cdf(a, R):
-    """F(a) = int_0^min(a,R) w(z) dz of the Model II B-spline kernel (notes item 4)."""
+    """F(a) = int_0^min(a,R) w(z) dz of the Model II B-spline kernel (reading 4)."""
     d = 0.5 * R
     return (2.0 / 3.0 - _rho(min(a, R) / d)) / d
 
@@ -556,7 +556,7 @@ def _model2_update(xe, ue, che, she, cx, R, mu, scheme, dt, f, un, fields):
     that form (there: the inner right neighbours near to far, the inner left ones far to
     near, then the two farthest; results moved by about 1e-13 relative, the particle
     errors by up to 2.5e-13): at delta = 0.2, N = 1280, T = 1,
-    3.3 -> 1.9 ns per interaction per step (notes/speed.md section 9), 1.7-1.8 ns since
+    3.3 -> 1.9 ns per interaction per step (docs/notes/speed.md section 9), 1.7-1.8 ns since
     the loops take whole arrays and plain loads (section 19).  The entries of
     xe, ue, che, she the windows reach are read; the others (periodic copies simulate()
     does not fill) never enter a sum (tested with NaN there).

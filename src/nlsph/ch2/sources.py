@@ -5,7 +5,7 @@ u = cos(x - t), c = cos(2x)/3, b = sin x.  A polynomial is a dict
 {(kx, kt): coefficient} meaning sum coef * exp(i (kx x + kt t)).  The nonlocal
 operators act on exp(i beta x) by multiplication with a kernel transform
 (``kernels.upwind_symbol`` etc., Gauss-Legendre per polynomial piece, exact to
-rounding), so the nonlocal sources are closed forms as well (notes item 10):
+rounding), so the nonlocal sources are closed forms as well (reading 10):
 
 - local (AC runs):  f = u_t + (c u)_x
 - Model I,  scheme 1 (2.9):  f = u_t + (b u)_x + L_s[c_hat u]
@@ -106,7 +106,7 @@ def model2_A(kernel: Kernel, R: float, chat: Poly, u: Poly) -> Poly:
 
 
 def model2_source(kernel: Kernel, R: float, scheme: int, mu: float = MU) -> Poly:
-    """Nonlocal Model II source, eqs. (2.19) and (2.22), viscosity R*mu (notes item 9)."""
+    """Nonlocal Model II source, eqs. (2.19) and (2.22), viscosity R*mu (reading 9)."""
     visc = scale(x_symbol(U, lambda beta: viscosity_symbol(kernel, R, beta)), -R * mu)
     adv = model2_A(kernel, R, C_HAT, U)
     if scheme == 1:

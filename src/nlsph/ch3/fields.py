@@ -1,4 +1,4 @@
-"""Periodic fields on (-pi, pi)^2 as Fourier coefficients (notes item 19).
+"""Periodic fields on (-pi, pi)^2 as Fourier coefficients (reading 19).
 
 ``u(x) = sum_xi u_hat(xi) exp(i xi.x)``; ``||u||_2^2 = (2 pi)^2 sum |u_hat|^2`` (Parseval),
 so relative L2 errors are ratios of coefficient sums.  Coefficients come from

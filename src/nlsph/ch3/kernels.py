@@ -2,7 +2,7 @@
 
 A kernel is a profile ``p(r)`` on the unit ball, scaled so that the moment
 condition (3.3) holds in dimension ``d``: ``int_{|x|<=1} w(|x|)|x| dx = d``.  In 2D
-this gives ``w = 3/pi`` for the constant profile (notes item 12); in 1D (the
+this gives ``w = 3/pi`` for the constant profile (reading 12); in 1D (the
 one-sided operators (3.4) of Lemma 15) it gives ``2 int_0^1 w(r) r dr = 1``.
 The scaled kernel is ``w_delta(r) = delta^{-(d+1)} w(r/delta)``.
 

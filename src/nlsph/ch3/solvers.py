@@ -3,7 +3,7 @@
 Every solver takes the symbol ``lam`` of a gradient on an array of modes, shape
 ``(..., 2)`` complex, and Fourier coefficients of the data, and returns Fourier
 coefficients.  The local problems are the same calls with ``lam = i xi``.  Modes with
-``lam = 0`` (the zero mode) are set to zero (zero-mean data, notes item 19).
+``lam = 0`` (the zero mode) are set to zero (zero-mean data, reading 19).
 
 Conventions: ``G u -> lam u_hat`` (scalar u), ``D v -> -lam^H v_hat``,
 ``-L -> |lam|^2``, ``G^{-n} -> -conj(lam^n)``.
@@ -32,7 +32,7 @@ def leray(lam):
 
 
 def stokes_steady(lam, f_hat):
-    """Solve (3.11): ``|lam|^2 u + lam p = f``, ``lam^H u = 0`` (notes item 15).
+    """Solve (3.11): ``|lam|^2 u + lam p = f``, ``lam^H u = 0`` (reading 15).
 
     Parameters
     ----------
@@ -101,7 +101,7 @@ def stokes_unsteady_l2(lam, lam0, u0_hat, f_hat, T: float):
 
 
 def navier_matrix(lam, mu: float, lame_lambda: float):
-    """Navier symbol (3.21): ``mu |lam|^2 I + (lame_lambda + mu) lam lam^H`` (notes item 16)."""
+    """Navier symbol (3.21): ``mu |lam|^2 I + (lame_lambda + mu) lam lam^H`` (reading 16)."""
     eye = np.broadcast_to(np.eye(2), lam.shape[:-1] + (2, 2))
     return (mu * _abs2(lam))[..., None, None] * eye + (lame_lambda + mu) * (
         lam[..., :, None] * lam.conj()[..., None, :])
@@ -122,7 +122,7 @@ def hermitian_energy(M, v):
 
 
 def wave_solution(M, g_hat, h_hat, f_hat, t):
-    """Solution of ``u_tt + M u = f`` (3.23)-(3.24) with constant ``f`` (notes item 17).
+    """Solution of ``u_tt + M u = f`` (3.23)-(3.24) with constant ``f`` (reading 17).
 
     ``u(t) = cos(sqrt(M) t) g + sin(sqrt(M) t)/sqrt(M) h + (I - cos(sqrt(M) t)) M^{-1} f``
     by the eigen-decomposition of the Hermitian positive definite ``M`` per mode.
@@ -151,7 +151,7 @@ def wave_solution(M, g_hat, h_hat, f_hat, t):
 
 
 def helmholtz(lam, u_hat):
-    """Potentials of Theorem 8: ``u = G^n p + J G^{-n} q`` (notes item 18).
+    """Potentials of Theorem 8: ``u = G^n p + J G^{-n} q`` (reading 18).
 
     With ``m = lam^{-n} = -conj(lam)`` the 2x2 system ``[lam, J m] [p; q] = u`` has
     determinant ``-|lam|^2``, so ``p = -m.u/|lam|^2`` (the printed formula) and

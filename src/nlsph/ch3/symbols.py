@@ -3,7 +3,7 @@
 On the periodic cell (-pi, pi)^2 every operator is a symbol on the modes xi in Z^2:
 ``G^n_delta u -> lam(xi) u_hat``, ``D^n_delta v -> -conj(lam)^T v_hat``,
 ``L^n_delta -> -|lam|^2``.  All symbols scale as ``lam_delta(xi) = lam_1(delta xi)/delta``
-(notes item 13), so they are evaluated at ``k = delta |xi|`` with ``delta = 1``.
+(reading 13), so they are evaluated at ``k = delta |xi|`` with ``delta = 1``.
 
 Half-disk gradient (3.2).  In the frame of ``xi`` (angle phi, ``alpha = theta_n - phi``)
 
@@ -16,7 +16,7 @@ integral is elementary:
 
 * odd harmonics (the sine part) give ``Im lam_1 = b(k) xi/|xi|`` with
   ``b(k) = 2 pi int_0^1 w(r) r J_1(kr) dr`` -- isotropic, independent of n (Lemma 10,
-  notes item 14);
+  reading 14);
 * even harmonics ``F(k cos psi) = sum_m a_m(k) cos(2 m psi)`` give
   ``Re lam_1 = 2 R(phi) sum_m a_m C_m(alpha)``,
   ``C_m = (-1)^m [cos((2m+1)a)/(2m+1) - cos((2m-1)a)/(2m-1),
@@ -258,7 +258,7 @@ def half_disk_symbol_quadrature(xi, n_angle, kernel, delta: float, q_r: int = 80
 
 
 def b_closed_form(kernel_name: str, k):
-    """Closed forms of ``b(k) = 2 pi int_0^1 w r J_1(kr) dr`` (test reference, notes item 14).
+    """Closed forms of ``b(k) = 2 pi int_0^1 w r J_1(kr) dr`` (test reference, reading 14).
 
     constant: ``(3 pi/k)(J_1 H_0 - J_0 H_1)``; linear: ``24[(pi/2k)(J_1H_0 - J_0H_1) - J_2/k]``;
     frac1: ``4(1 - J_0(k))/k``; frac1.5: the 1F2 series ``3 sum_j (-1)^j (k/2)^{2j+1}/(j!(j+1)!(2j+3/2))``.
@@ -283,7 +283,7 @@ def b_closed_form(kernel_name: str, k):
 
 
 def re_parallel_closed_form(kernel_name: str, k):
-    """Closed form of ``n . Re lam_1`` for ``xi = k n`` (Struve functions, notes item 14).
+    """Closed form of ``n . Re lam_1`` for ``xi = k n`` (Struve functions, reading 14).
 
     ``n . Re lam_1 = -2 pi int_0^1 w r H_1(kr) dr``: constant ``-(6/k^2)(k^2/pi - k H_0 + int_0^k H_0)``;
     linear ``-24[(1/k^2)(k^2/pi - k H_0 + int_0^k H_0) - H_2(k)/k]``; frac1 ``-4(2/pi - H_0(k)/k)``.

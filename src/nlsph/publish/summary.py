@@ -283,6 +283,8 @@ def render_block(name: str, results) -> str:
         if df.empty:
             raise ValueError(f"README block {name}: no fitted series of {experiment!r}")
         return "\n".join(summary_markdown(df).splitlines()[2:]) + "\n"
+    if name == "claims":                   # the claims table (results/claims.md, if any)
+        return _claims_block(results)
     if name == "wall-times":
         lines = ["| chapter | experiment | wall time (s) |", "|---|---|---|"]
         for experiment, (chapter, nc) in sorted(_chapters(results).items(),
@@ -299,23 +301,9 @@ def render_block(name: str, results) -> str:
         return _pipeline_wall_time_block(results)
     if name == "ch2-interactions":
         return _ch2_interactions_block(results)
-    if name == "claims":
-        return _claims_block(results)
     raise ValueError(f"unknown README block {name!r} (known: results-at-a-glance, "
                      "series-<experiment>, wall-times, time-to-error, stability, job-times, "
-                     "pipeline-wall-time, ch2-interactions, claims)")
-
-
-def _claims_block(results: Path) -> str:
-    """The claims table: ``claims.md`` of the results (written by the claims job) without
-    its title; empty while the archive has none."""
-    path = results / "claims.md"
-    if not path.exists():
-        return ""
-    lines = path.read_text().splitlines()
-    while lines and (lines[0].startswith("#") or not lines[0].strip()):
-        lines.pop(0)
-    return "\n".join(lines).rstrip("\n") + "\n"
+                     "pipeline-wall-time, ch2-interactions)")
 
 
 def _wall_time_table(results: Path) -> pd.DataFrame:
@@ -384,6 +372,18 @@ def _ch2_interactions_block(results: Path) -> str:
         lines.append(f"| Model {model} | {schemes} | {_CH2_PATHS.get(p, p)} | {N} | {per:.1f} | {ns} "
                      f"| {target} |")
     return "\n".join(lines) + "\n"
+
+
+def _claims_block(results: Path) -> str:
+    """The claims table: ``claims.md`` of the results (written by the claims job) without
+    its title; empty while the archive has none."""
+    path = results / "claims.md"
+    if not path.exists():
+        return ""
+    lines = path.read_text().splitlines()
+    while lines and (lines[0].startswith("#") or not lines[0].strip()):
+        lines.pop(0)
+    return "\n".join(lines).rstrip("\n") + "\n"
 
 
 def _time_to_error_block(results: Path) -> str:

@@ -1,6 +1,6 @@
 """Stress: Model II with viscosity mu below ||c - b||_inf = 4/3, down to mu = 0.
 
-Lemma 6 needs mu >= ||c - b||_inf (notes item 9).  For mu = f * 4/3, f in
+Lemma 6 needs mu >= ||c - b||_inf (reading 9).  For mu = f * 4/3, f in
 ``mu_factors``: errors of (2.21) on the fixed horizon and an AC path (the nonlocal
 source uses the same mu), blow-up, the step matrix's critical dt against the dt
 used (positions frozen at T), and the maximum principle for constant c (stationary

@@ -21,7 +21,7 @@ from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
     import xarray as xr
 
-THESIS = "Theorem 8; notes item 18"
+THESIS = "Theorem 8; reading 18"
 
 
 def random_field(N, seed, decay=0.5):

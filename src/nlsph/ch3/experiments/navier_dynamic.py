@@ -1,6 +1,6 @@
 """Dynamic nonlocal Navier u_tt + M_delta u = f (3.23) against the local wave equation (3.24).
 
-Propositions 5-6 (notes item 17: second order in time).  Data g = (cos(2x1 + x2),
+Propositions 5-6 (reading 17: second order in time).  Data g = (cos(2x1 + x2),
 sin(x1 - x2)), h = (sin(x1 - 2x2), cos(2x1)), f of the fixed case (constant in time).
 Per mode the exact cos/sin solution (proof of Proposition 6) via the eigen-decomposition
 of the Hermitian M; time norms by Gauss-Legendre in t with ``n_time`` nodes (checked
@@ -20,7 +20,7 @@ from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 if TYPE_CHECKING:  # xarray and scipy are imported in run(): the parse imports this module for check()
     import xarray as xr
 
-THESIS = "Propositions 5-6; (3.23)-(3.24); notes items 16-17"
+THESIS = "Propositions 5-6; (3.23)-(3.24); readings 16-17"
 
 
 def data(N):

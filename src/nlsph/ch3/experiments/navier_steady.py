@@ -19,7 +19,7 @@ from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
     import xarray as xr
 
-THESIS = "Proposition 4; Lemmas 12-14; (3.19)-(3.22); notes item 16"
+THESIS = "Proposition 4; Lemmas 12-14; (3.19)-(3.22); reading 16"
 
 
 def run(cfg: dict) -> xr.Dataset:

@@ -17,7 +17,7 @@ from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
     import xarray as xr
 
-THESIS = "Proposition 1 (3.14); Lemma 11 (3.11)-(3.12); notes items 15, 19"
+THESIS = "Proposition 1 (3.14); Lemma 11 (3.11)-(3.12); readings 15 and 19"
 
 
 def parallel_force(N):

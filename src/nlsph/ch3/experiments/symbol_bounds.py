@@ -25,7 +25,7 @@ from . import check, estimate  # noqa: F401  (shared constraints of chapter 3)
 if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
     import xarray as xr
 
-THESIS = "Theorem 7; Lemma 9; Lemma 10 (3.6)-(3.7); (3.1); (3.8); notes items 12-14"
+THESIS = "Theorem 7; Lemma 9; Lemma 10 (3.6)-(3.7); (3.1); (3.8); readings 12-14"
 OPS = ("half", "full", "star")
 
 

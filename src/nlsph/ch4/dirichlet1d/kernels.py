@@ -55,7 +55,7 @@ class Kernel:
 
 
 KERNELS = {
-    # 3/delta^3 chi(|s| < delta): notes item 20
+    # 3/delta^3 chi(|s| < delta): reading 20
     "constant": Kernel("constant", (3.0,)),
     # c (1 - z) with int c(1 - |z|) z^2 dz = c/6 = 2
     "linear": Kernel("linear", (12.0, -12.0)),

@@ -7,7 +7,7 @@ kernel K(x, y) = delta^-3 sum_p kappa_p(x) (|x - y|/delta)^p on |x - y| < delta:
   extrapolation u(y) = u(x) + G_delta u(x) (y - x) in the exterior layer);
 * ``constant`` (4.5): u = 0 in the exterior layer, A = int_{B_delta(x)} w_delta;
 * ``morris`` (4.6)/(4.7): ghost value u(y) = -(d_ghost/d_fluid) u(x), i.e.
-  A = a_delta + int_{B\\Omega} (1 + |y - p|/|x - p|) w_delta, no cap (notes item 21);
+  A = a_delta + int_{B\\Omega} (1 + |y - p|/|x - p|) w_delta, no cap (reading 21);
 * ``morris_capped``: the SPH practice, beta = min(beta_max, 1 + d_ghost/d_fluid).
 
 Discretization (collocation at the nodes x_i = i h, h = delta/m, m integer):
@@ -32,7 +32,7 @@ if TYPE_CHECKING:  # scipy is imported where used: the parse imports this module
     import scipy.sparse as sp
 
 METHODS = ("proposed", "constant", "morris", "morris_capped")
-BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), notes item 21
+BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), reading 21
 
 
 def check_delta(delta: float) -> None:
@@ -85,7 +85,7 @@ def b_delta(x, delta, kernel: Kernel):
     Notes
     -----
     Thesis definition below (4.3); for the constant kernel 3(delta - d)/(delta^3 (d + delta))
-    (notes item 20).  Zero for d >= delta.
+    (reading 20).  Zero for d >= delta.
     """
     d = np.minimum(_dist(x), delta)
     return 2.0 / (d + delta) ** 2 * kernel.moment(1, d, delta, delta)
@@ -129,7 +129,7 @@ def morris_ghost(u_fluid, d_fluid, d_ghost, beta_max=None):
 
 
 def nonlocal_gradient(u, x, delta, a=0.0, b=0.0, n_gl: int = 24):
-    """G_delta u(x) with rho = 1 (thesis section 4.1), modified form with data a, b (notes item 22).
+    """G_delta u(x) with rho = 1 (thesis section 4.1), modified form with data a, b (reading 22).
 
     ``u`` is a callable; the integral over (0, x + delta) or (x - delta, 1) is done by
     Gauss-Legendre with ``n_gl`` points.  Zero outside the layers.

@@ -1,6 +1,6 @@
 """Experiments of §4.2.1: the truncation-error table and the 2D solves around the hole.
 
-``dirichlet_2d_table``  the bracket of §4.2.1 for eps = delta/3 (notes item 25), by the
+``dirichlet_2d_table``  the bracket of §4.2.1 for eps = delta/3 (reading 25), by the
                         lens identity and by independent chord quadrature.
 ``dirichlet_2d``        ||u_delta - u||_inf for the methods ``proposed`` (4.10),
                         ``morris`` (4.6) and ``constant`` (4.5) on Ω = [-2,2]^2 \\ U,
@@ -98,7 +98,7 @@ def run_table(cfg: dict) -> xr.Dataset:
                                                      "leading term of §4.2.1"})},
         coords={"delta": deltas})
     ds.attrs["eps_ratio"] = ratio
-    ds.attrs["thesis_reproduces"] = "§4.2.1 truncation-error bracket (table in text), notes item 25"
+    ds.attrs["thesis_reproduces"] = "§4.2.1 truncation-error bracket (table in text), reading 25"
     return ds
 
 
@@ -241,7 +241,7 @@ def merge(cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
         ds = ds.assign_coords(map_x1=maps[0].map_x1.values, map_x2=maps[0].map_x2.values)
         ds.attrs["map_delta"] = float(map_delta)
     ds.attrs["h_ratio"] = cfg["h_ratio"]
-    ds.attrs["kernel"] = "w = 8/(pi delta^4) on B_delta (notes item 23)"
+    ds.attrs["kernel"] = "w = 8/(pi delta^4) on B_delta (reading 23)"
     ds.attrs["manufactured_solution"] = mf.__doc__.strip()
     ds.attrs["thesis_reproduces"] = ("§4.2.1: eq. (4.9), (4.10), Proposition 12 (order 2); "
                                      "Morris (4.6)-(4.7) and constant extension (4.5) in 2D (order 1 claimed)")

@@ -1,7 +1,7 @@
 """Geometry of §4.2.1: balls, lenses and extrapolation strips around the unit disk.
 
 All regions are described in the frame of a point x at radius r > 0 with the
-radial unit vector n = x/|x| (the direction n_delta(x) of notes item 24) and
+radial unit vector n = x/|x| (the direction n_delta(x) of reading 24) and
 n_perp = (-n2, n1); a point is y = x + t n + s n_perp.  Quadrature rules
 (points z = y - x in grid axes, weights) are exact to rounding for the
 polynomial moments used by the moment-fitted weights: the chord direction is
@@ -15,11 +15,11 @@ import numba as nb
 import numpy as np
 from scipy.integrate import quad
 
-KERNEL_CONSTANT = 8.0 / np.pi  # w_delta = 8/(pi delta^4) on B_delta (notes item 23)
+KERNEL_CONSTANT = 8.0 / np.pi  # w_delta = 8/(pi delta^4) on B_delta (reading 23)
 
 
 def kernel_value(delta: float) -> float:
-    """Constant kernel w_delta = 8/(pi delta^4) with int w |z|^2 dz = 4 (notes item 23)."""
+    """Constant kernel w_delta = 8/(pi delta^4) with int w |z|^2 dz = 4 (reading 23)."""
     return KERNEL_CONSTANT / delta**4
 
 
@@ -153,7 +153,7 @@ def lens_rule(x, delta, n_theta=64, n_t=8):
 
 
 def strip_rule(x, delta, n_theta=64, n_t=8):
-    """Quadrature of the extrapolation region I_delta(x) ∩ Ω (notes item 24).
+    """Quadrature of the extrapolation region I_delta(x) ∩ Ω (reading 24).
 
     I_delta(x) = {|s| < delta, t0(s) < t < sqrt(delta^2 - s^2)}, t0(s) = sqrt(1-s^2) - |x|:
     the strip of half-width delta about the line through x along n, between the
@@ -236,7 +236,7 @@ def region_moments(x, delta, degree, lens=None):
 
 
 def n_delta(x, delta):
-    """Unit vector of int_{Ω∩B_delta(x)} (y - x) dy (notes item 24), by quadrature."""
+    """Unit vector of int_{Ω∩B_delta(x)} (y - x) dy (reading 24), by quadrature."""
     m = region_moments(x, delta, 1)
     v = m[:, 1:3]
     return v / np.linalg.norm(v, axis=1, keepdims=True)

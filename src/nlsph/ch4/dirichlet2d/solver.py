@@ -6,12 +6,12 @@ Three ways to close the nonlocal operator at the hole (§4.2, §4.2.1):
 
 ``proposed``  eq. (4.10): a(x) u(x) - int_Ω u(y) (w - b(x) chi_I(x)(y)) dy, with
               a = w |B∩Ω|, b = (int_{B∩Ω} (y-x)·n w dy) / (int_I |q_n(y) - y| dy),
-              n = n_delta(x) radial and I = I_delta(x) of notes item 24, for x in the
+              n = n_delta(x) radial and I = I_delta(x) of reading 24, for x in the
               delta-layer; L_delta elsewhere.
 ``morris``    eq. (4.6)/(4.7) in 2D: ghost values u(y) = -u(x) |(p-y)·n| / |x-p| for
-              y in U (p the nearest boundary point, no cap: notes item 21).
+              y in U (p the nearest boundary point, no cap: reading 21).
 ``constant``  eq. (4.5): u = 0 in U.
-``morris_capped``  Morris with the SPH cap beta = min(1.5, 1 + d_ghost/d_fluid) (notes item 21),
+``morris_capped``  Morris with the SPH cap beta = min(1.5, 1 + d_ghost/d_fluid) (reading 21),
               d_ghost = |(p-y)·n| as in ``morris``.
 ``morris_radial``  Morris with the ghost distance to the circle, d_ghost = 1 - |y|.
 
@@ -41,7 +41,7 @@ from . import geometry as geo
 from .weights import (REGION_BALL, REGION_BALL_OMEGA, REGION_STRIP, base_weights, fit_weights,
                       offsets)
 
-BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), notes item 21
+BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), reading 21
 L_BOX = 4.0
 
 

@@ -16,7 +16,7 @@ from .geometry import monomial_exponents
 
 REGION_BALL = 0   # B_delta(x) (no hole): the bulk stencil
 REGION_BALL_OMEGA = 1   # B_delta(x) ∩ Ω
-REGION_STRIP = 2  # I_delta(x) ∩ Ω (notes item 24)
+REGION_STRIP = 2  # I_delta(x) ∩ Ω (reading 24)
 
 
 @nb.njit(cache=True)
@@ -145,7 +145,7 @@ def _solve_small(G, rhs):
     Here instead of np.linalg.solve: numba's binding of that and its error formatting
     were, with the row assignment ``geometry._moments`` no longer makes, half of the 2D
     kernels' cold compile (7.4-8.5 s, now 3.5-4.1 s).  The weights agree with gesv's
-    to rounding (1e-15 relative; workflow/notes/speed.md, section 15).  Like gesv, it
+    to rounding (1e-15 relative; docs/notes/speed.md, section 15).  Like gesv, it
     refuses a non-finite or exactly singular matrix."""
     n = rhs.shape[0]
     for a in range(n):

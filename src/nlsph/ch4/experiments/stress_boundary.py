@@ -38,7 +38,7 @@ from ..dirichlet2d import manufactured as mf
 if TYPE_CHECKING:
     import xarray as xr
 
-THESIS = ("Section 4.1: (4.2)-(4.3) proposed, (4.5) constant, (4.6)-(4.7) Morris (capped: notes item 21); "
+THESIS = ("Section 4.1: (4.2)-(4.3) proposed, (4.5) constant, (4.6)-(4.7) Morris (capped: reading 21); "
           "2D: §4.2.1 hole, (4.10) proposed, Morris (4.6) in 2D")
 COND_LIMIT = 1e6       # condition number above this: "unstable" (ill-conditioned)
 KEYS_2D = ("methods_2d", "delta_2d", "h_ratio_2d", "eps_2d")

@@ -39,9 +39,9 @@ class RadialKernel:
 
 
 KERNELS = {
-    (1, "constant"): RadialKernel("constant", 1, (3.0,)),          # notes item 20
+    (1, "constant"): RadialKernel("constant", 1, (3.0,)),          # reading 20
     (1, "linear"): RadialKernel("linear", 1, (12.0, -12.0)),       # dirichlet1d.kernels
-    (2, "constant"): RadialKernel("constant", 2, (8.0 / np.pi,)),  # notes item 23
+    (2, "constant"): RadialKernel("constant", 2, (8.0 / np.pi,)),  # reading 23
     (2, "linear"): RadialKernel("linear", 2, (40.0 / np.pi, -40.0 / np.pi)),  # 2 pi c/20 = 4
 }
 

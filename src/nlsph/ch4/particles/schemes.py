@@ -7,18 +7,18 @@ w_ij = c w_delta(|x_j - x_i|) (c: the lattice normalisation of ``layouts``):
 ``morris``    (4.6) ghost values u_g = -(d_g/d_i) u_i:  + u_i sum_g V_g w_ig beta_ig,
               beta = 1 + d_g/d_i, d_i = dist(x_i, ∂Ω), d_g the ghost's distance to the
               wall: in 2D to the tangent line at p(x_i), 1 - y_g·n_i, as ``dirichlet_2d``;
-``morris_capped``  beta = min(1.5, 1 + d_g/d_i) (notes item 21);
+``morris_capped``  beta = min(1.5, 1 + d_g/d_i) (reading 21);
 ``morris_radial``  (2D) d_g = 1 - |y_g|, the distance to the circle;
 ``proposed``  (4.3)/(4.10) on interior particles only: in the delta-layer,
               + G_i m_i, m_i = sum_j V_j w_ij (x_j - x_i)·n_i, G_i = sum_{j in I_i} V_j u_j /
               sum_{j in I_i} V_j l_ij, with n_i the unit vector of sum_j V_j w_ij (x_j - x_i),
               I_i = {|s| < delta, t < sqrt(delta^2 - s^2)} (t, s the coordinates of x_j - x_i
-              along and across n_i, notes item 24) and l_ij = sqrt(delta^2 - s^2) - t the
+              along and across n_i, reading 24) and l_ij = sqrt(delta^2 - s^2) - t the
               distance to the far arc: no distance to the boundary is computed;
 ``proposed_volfrac``  the same with the particles next to the far arc weighted by the
               fraction clip(l_ij/h_j + 1/2, 0, 1) of their cell inside I_i (h_j = V_j^(1/dim)):
               with rho = 1 the integrand u of G does not vanish at the far arc, so the sharp
-              cut-off costs O(h/delta) relative in G (see workflow/notes/particles.md).
+              cut-off costs O(h/delta) relative in G (see docs/notes/particles.md).
 
 The bulk part is V-weighted symmetric (diag(V) N symmetric); so are the ghost closures,
 which only add to the diagonal.  The proposed closure is not.

@@ -29,7 +29,7 @@ THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NU
 #: NumPy's transparent-hugepage advice (read when NumPy is imported): every job runs with
 #: it off unless the environment sets it.  On this VM a huge-page fault cost far more
 #: than the small pages it replaces: the 2D solve at delta = 0.025 spent 3.4 of its
-#: 7.4 s in the kernel with it, 0.8 of 5.0 s without (workflow/notes/speed.md, section 13).
+#: 7.4 s in the kernel with it, 0.8 of 5.0 s without (docs/notes/speed.md, section 13).
 HUGEPAGE_VAR, HUGEPAGE_DEFAULT = "NUMPY_MADVISE_HUGEPAGE", "0"
 
 

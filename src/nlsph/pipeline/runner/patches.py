@@ -8,7 +8,7 @@ job that finished. So each finished job leaves one more timer chain behind, and 
 end of a run of ~130 jobs the loop runs ~100 times a second, each time ranking the
 ready jobs and stat-ing their inputs (upstream: snakemake/snakemake pull request 3744,
 open). On the whole DAG that cost the Snakemake process 15 s of CPU with the greedy
-scheduler, taken from the jobs on 2 cores (workflow/notes/speed.md, section 10).
+scheduler, taken from the jobs on 2 cores (docs/notes/speed.md, section 10).
 
 :func:`limit_reevaluation_timers` keeps at most one such timer pending. The limiter's
 own logic is untouched: a pass that wants a re-evaluation while one is pending gets it

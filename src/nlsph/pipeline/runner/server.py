@@ -237,7 +237,7 @@ def _warm_up() -> None:
     schemes, the 2D Dirichlet assembly, ...).  Measured over the quick configuration's
     80 experiment and figure jobs, each run twice in a fork of a preloaded process, the
     first run's excess over the second was 14.1 s in all without this and
-    :func:`serve`'s ``gc.freeze``, 6.3 s with both (workflow/notes/speed.md, section
+    :func:`serve`'s ``gc.freeze``, 6.3 s with both (docs/notes/speed.md, section
     13).  Nothing of a job's own is compiled here, and served outputs equal a fresh
     process' byte for byte (tests/test_jobserver.py).
 
