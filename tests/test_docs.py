@@ -119,3 +119,18 @@ def test_readme_is_short():
     """The README is read in five minutes: at most 20 kB; the details live in docs/."""
     size = len((REPO / "README.md").read_bytes())
     assert size <= README_MAX_BYTES, f"README.md is {size} bytes (at most {README_MAX_BYTES})"
+
+
+def _prose(text: str) -> str:
+    """``text`` without its generated blocks (their text comes from the results)."""
+    return re.sub(r"<!-- BEGIN generated:([\w.-]+) -->\n.*?<!-- END generated:\1 -->", "", text, flags=re.S)
+
+
+def test_documents_speak_of_the_project_not_of_issues():
+    """The hand-written text of the README, docs/ and the report's pages speaks of the project,
+    the thesis and the experiments: a reader has the repository, not an issue tracker."""
+    docs = _documents() + sorted((REPO / "workflow" / "report").glob("*.*"))
+    hits = [f"{doc.relative_to(REPO)}:{n}: {line.strip()[:100]}"
+            for doc in docs for n, line in enumerate(_prose(doc.read_text()).splitlines(), 1)
+            if re.search(r"\bissues?\b", line, re.I)]
+    assert not hits, "\n".join(hits)
