@@ -102,6 +102,12 @@ def test_documents_name_only_paths_that_exist():
     assert not missing, "paths that do not exist:\n" + "\n".join(missing)
 
 
+def test_prose_leaves_out_generated_blocks():
+    text = ("a issue\n<!-- BEGIN generated:x -->\nIssue 13\n<!-- END generated:x -->\nb\n"
+            ".. BEGIN generated:y\n\nIssue 4\n\n.. END generated:y\nc\n")
+    assert _prose(text) == "a issue\n\nb\n\nc\n"
+
+
 def test_path_check_catches_a_dead_path(tmp_path):
     (tmp_path / "src" / "a").mkdir(parents=True)
     (tmp_path / "src" / "a" / "b.py").write_text("")
@@ -122,8 +128,10 @@ def test_readme_is_short():
 
 
 def _prose(text: str) -> str:
-    """``text`` without its generated blocks (their text comes from the results)."""
-    return re.sub(r"<!-- BEGIN generated:([\w.-]+) -->\n.*?<!-- END generated:\1 -->", "", text, flags=re.S)
+    """``text`` without its generated blocks (their text comes from the results), in Markdown
+    (``<!-- BEGIN generated:NAME -->``) or reStructuredText (``.. BEGIN generated:NAME``)."""
+    text = re.sub(r"<!-- BEGIN generated:([\w.-]+) -->\n.*?<!-- END generated:\1 -->", "", text, flags=re.S)
+    return re.sub(r"^\.\. BEGIN generated:([\w.-]+)$.*?^\.\. END generated:\1$", "", text, flags=re.S | re.M)
 
 
 def test_documents_speak_of_the_project_not_of_issues():
