@@ -156,6 +156,19 @@ ch3:
     n_angle_over_pi: [0.0, 0.2]
     N: 64
     seed: 1
+  helmholtz_3d:          # Theorem 9: 3D half-ball Helmholtz decomposition (band-limited fields: exact per mode)
+    kernel: constant
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625]
+    n: [[0, 0, 1], [1, 2, 2]]   # directions of the half ball (normalised by the code)
+    N: 16                # 16^3 grid for the random field (the fixed one has wave number 3)
+    seed: 1
+  divcurl_3d:            # Theorem 10: div-curl system (3.17), the constant of (3.18)
+    kernel: constant
+    delta: [0.4, 0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625]
+    n: [[0, 0, 1], [1, 2, 2]]
+    N: 16
+    seed: 1
+    K: 6                 # lattice 0 < |xi|_inf <= K for the best constant of (3.18)
   navier_steady:         # Proposition 4
     kernel: constant
     delta: [0.4, 0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625]   # the fixed five, then two more for the asymptotic range

@@ -153,6 +153,19 @@ ch3:
     n_angle_over_pi: [0.0, 0.2]
     N: 64
     seed: 1
+  helmholtz_3d:
+    kernel: constant
+    delta: [0.1, 0.05, 0.025]
+    n: [[0, 0, 1], [1, 2, 2]]
+    N: 8
+    seed: 1
+  divcurl_3d:
+    kernel: constant
+    delta: [0.1, 0.05, 0.025]
+    n: [[0, 0, 1], [1, 2, 2]]
+    N: 8
+    seed: 1
+    K: 4
   navier_steady:
     kernel: constant
     delta: [0.1, 0.05, 0.025]

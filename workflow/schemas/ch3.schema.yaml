@@ -15,6 +15,12 @@ $defs:
     items: {type: number, minimum: 0, maximum: 2}
     description: "angles of n in units of pi"
   grid: {type: integer, minimum: 8, description: "N x N Fourier grid (band-limited data need N > 2 * 3)"}
+  directions3:
+    type: array
+    minItems: 1
+    items: {type: array, minItems: 3, maxItems: 3, items: {type: number}}
+    description: "directions n of the half ball (3-vectors, normalised by the code; nonzero)"
+  grid3: {type: integer, minimum: 8, maximum: 64, multipleOf: 2, description: "N^3 Fourier grid (the fixed 3D field has wave number 3)"}
   lames:
     type: array
     minItems: 1
@@ -67,6 +73,27 @@ properties:
       n_angle_over_pi: {$ref: "#/$defs/angles"}
       N: {$ref: "#/$defs/grid"}
       seed: {type: integer}
+  helmholtz_3d:
+    type: object
+    additionalProperties: false
+    required: [kernel, delta, n, N]
+    properties:
+      kernel: {$ref: "#/$defs/kernel"}
+      delta: {$ref: "#/$defs/deltas"}
+      n: {$ref: "#/$defs/directions3"}
+      N: {$ref: "#/$defs/grid3"}
+      seed: {type: integer, description: "seed of the random smooth field"}
+  divcurl_3d:
+    type: object
+    additionalProperties: false
+    required: [kernel, delta, n, N, K]
+    properties:
+      kernel: {$ref: "#/$defs/kernel"}
+      delta: {$ref: "#/$defs/deltas"}
+      n: {$ref: "#/$defs/directions3"}
+      N: {$ref: "#/$defs/grid3"}
+      seed: {type: integer, description: "seed of the random smooth field"}
+      K: {type: integer, minimum: 1, maximum: 16, description: "lattice 0 < max_i abs(xi_i) <= K for the best constant of (3.18)"}
   navier_steady:
     type: object
     additionalProperties: false

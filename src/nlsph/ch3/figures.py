@@ -115,3 +115,42 @@ def fig3_spectral(ds):
     axs[1].set(xlabel="$\\delta_j$ ($N_j = N_0 2^j$)", ylabel="relative error", title="joint path")
     axs[1].legend(fontsize=7)
     return fig
+
+
+def fig3_3d(dsh, dsd):
+    """Theorems 9-10 in 3D: Helmholtz parts and div-curl solution against delta (slope 1),
+    and the constant of (3.18) with the data's ratios (one colour per field and n)."""
+    fig, axs = plt.subplots(1, 3, figsize=(13, 3.6))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    markers = ("o", "s", "^", "v")
+
+    def nlab(ds, i):
+        return "n=(" + ",".join(f"{v:.2g}" for v in ds.n_vector.values[i]) + ")"
+
+    ic = 0
+    for fld, ls in zip(dsh.field.values, ("-", "--")):
+        for i, mk in zip(dsh.n_dir.values, markers):
+            c = colors[ic % len(colors)]
+            ic += 1
+            s = dsh.sel(field=fld, n_dir=i)
+            axs[0].loglog(dsh.delta, s.gradient_part_error, ls=ls, marker=mk, color=c,
+                          label=f"{fld}, {nlab(dsh, int(i))}")
+            axs[0].loglog(dsh.delta, s.curl_part_error, ls=ls, marker=mk, mfc="none", color=c)
+            axs[1].loglog(dsd.delta, dsd.error.sel(field=fld, n_dir=i), ls=ls, marker=mk, color=c)
+            axs[2].semilogx(dsd.delta, dsd.estimate_ratio.sel(field=fld, n_dir=i), ls=ls, marker=mk,
+                            mfc="none", color=c)
+    reference_slope(axs[0], dsh.delta, dsh.gradient_part_error.isel(field=0, n_dir=0), 1.0)
+    reference_slope(axs[1], dsd.delta, dsd.error.isel(field=0, n_dir=0), 1.0)
+    for i, mk in zip(dsd.n_dir.values, markers):
+        axs[2].semilogx(dsd.delta, dsd.estimate_constant.sel(n_dir=i), marker=mk, color="k",
+                        label=f"best C($\\delta$), {nlab(dsd, int(i))}")
+    axs[2].axhline(np.sqrt(2.0), color="0.4", lw=0.8, ls=":", label="local value $\\sqrt{2}$")
+    axs[2].axhline(1.0, color="0.6", lw=0.8, ls="-.", label="seminorm: C = 1")
+    axs[0].set(xlabel="$\\delta$", ylabel="relative error",
+               title="Helmholtz 3D (Thm 9): curl-free (filled), div-free (open)")
+    axs[1].set(xlabel="$\\delta$", ylabel="$\\|u_\\delta-u_0\\|/\\|u_0\\|$", title="div-curl system (Thm 10)")
+    axs[2].set(xlabel="$\\delta$", ylabel="$\\|u\\|_S/(\\|f\\|+\\|g_\\delta\\|)$",
+               title="(3.18): best constant (black), data's ratios")
+    axs[0].legend(fontsize=6)
+    axs[2].legend(fontsize=6)
+    return fig

@@ -26,6 +26,12 @@ CHAPTERS = [Chapter(
                    inputs=("stokes_steady", "stokes_unsteady")),)),
         _exp("stokes_unsteady", "Propositions 2-3: unsteady Stokes, L2(0,T;L2) error"),
         _exp("helmholtz", "Theorem 8: nonlocal Helmholtz decomposition"),
+        _exp("helmholtz_3d", "Theorem 9: nonlocal Helmholtz decomposition in 3D (half ball)", (
+            Figure("fig3_3d", F + "fig3_3d",
+                   "Theorems 9-10 (3D, half ball): Helmholtz parts and div-curl solution against delta, "
+                   "expected order 1; the constant of (3.18) against delta.",
+                   inputs=("helmholtz_3d", "divcurl_3d")),)),
+        _exp("divcurl_3d", "Theorem 10: nonlocal div-curl system in 3D and the constant of (3.18)"),
         _exp("navier_steady", "Proposition 4: steady nonlocal Navier, L2 and energy errors", (
             Figure("fig3_navier", F + "fig3_navier",
                    "Propositions 4-6: nonlocal Navier, steady and dynamic; errors against delta, "

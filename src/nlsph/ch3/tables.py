@@ -148,3 +148,50 @@ def spectral_modes(ds):
     rows += series_rows({"series": "path"}, ds.path_delta.values, ds.path_error.values, 1.0,
                         ORDER_WINDOW, "delta")
     return pd.DataFrame(rows)
+
+
+def _n_label(ds, i) -> str:
+    """The direction n of ``n_dir = i`` as text, e.g. ``(0.333, 0.667, 0.667)``."""
+    return "(" + ", ".join(f"{v:.3g}" for v in ds.n_vector.values[i]) + ")"
+
+
+def _with_levels(rows, ds_levels, names):
+    """Append per-level columns (values indexed by delta) to rate rows."""
+    for row in rows:
+        j = int(np.argmin(np.abs(ds_levels.delta.values - row["x"])))
+        row.update({nm: float(ds_levels[nm].values[j]) for nm in names})
+    return rows
+
+
+def helmholtz_3d(ds):
+    """Theorem 9: localization errors of the 3D decomposition with fitted order (expected 1),
+    and per level the checks that hold to rounding and the potential bound."""
+    rows = []
+    checks = ("reconstruction_error", "gauge_residual", "curl_of_gradient", "div_of_curl", "potential_bound")
+    for fld in ds.field.values:
+        for i in ds.n_dir.values:
+            s = ds.sel(field=fld, n_dir=i)
+            for var in ("gradient_part_error", "curl_part_error", "p_error", "v_error"):
+                rr = order_rows({"field": str(fld), "n": _n_label(ds, int(i)), "quantity": var},
+                                ds.delta.values, s[var].values, 1.0, ORDER_WINDOW)
+                rows += _with_levels(rr, s, checks)
+                for row in rr:
+                    row["symbol_check"] = float(s.symbol_check)
+    return pd.DataFrame(rows)
+
+
+def divcurl_3d(ds):
+    """Theorem 10: error of the div-curl solution against the local one (expected order 1, the
+    thesis states no rate), and per level the (3.18) ratios, the best constant of (3.18) on the
+    lattice with the solver's value for the worst datum, min |lam|, residual and compatibility."""
+    rows = []
+    per_field = ("residual", "compatibility", "estimate_ratio", "estimate_ratio_seminorm")
+    per_n = ("estimate_constant", "estimate_attained", "min_abs_lambda")
+    for fld in ds.field.values:
+        for i in ds.n_dir.values:
+            s = ds.sel(field=fld, n_dir=i)
+            for var in ("error", "data_projection_error"):
+                rr = order_rows({"field": str(fld), "n": _n_label(ds, int(i)), "quantity": var},
+                                ds.delta.values, s[var].values, 1.0, ORDER_WINDOW)
+                rows += _with_levels(_with_levels(rr, s, per_field), ds.sel(n_dir=i), per_n)
+    return pd.DataFrame(rows)
