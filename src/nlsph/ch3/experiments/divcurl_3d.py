@@ -15,7 +15,7 @@ Measured per field, n and delta:
 * ``error``: ``||u_delta - u_0||/||u_0||`` against the local div-curl solution, and
   ``data_projection_error`` ``||g_delta - g||/||g||``.  The thesis states no rate for
   Theorem 10; by (dagger) of Proposition 1 the expectation is order delta, and order 1.00
-  is measured;
+  is measured (least squares over the three finest delta; 1.01-1.02 over all seven);
 * the ratio of (3.18), ``||u||_S/(||f|| + ||g_delta||)``, with the energy norm read as
   ``||u||_S^2 = ||u||^2 + ||G^n u||^2`` (reading 28; ``estimate_ratio``) and with the
   seminorm ``||G^n u||`` alone (``estimate_ratio_seminorm``).
@@ -28,8 +28,11 @@ full norm the best constant over data on the lattice ``0 < |xi|_inf <= K`` is
 smallest with ``u_hat`` parallel to lam, pure divergence data).  ``estimate_constant`` is
 that value and ``estimate_attained`` the ratio of the solution for that worst datum
 (computed by the solver, equal to it to rounding); ``min_abs_lambda`` is Theorem 7's
-lower bound in 3D.  The local value is ``sqrt(2)`` (|xi| = 1); the measured C(delta)
-stays within 0.5 % of it over the whole delta sweep and both n (uniform, as (3.18) states).
+lower bound in 3D.  The local value is ``sqrt(2)`` (|xi| = 1).  Measured (paper
+configuration, constant kernel, delta = 0.4 ... 0.00625, both n): C(delta) from 1.4205 down
+to 1.41421, within 0.45 % of sqrt(2), the minimum of |lam| always at a mode with |xi| = 1
+(0.991 <= min |lam| < 1): uniform in delta and n, as (3.18) states.  The data's own ratios
+are 0.75-0.79 (full norm) and 0.716 (seminorm).
 """
 
 from __future__ import annotations

@@ -13,8 +13,9 @@ number below is the continuum value mode by mode; the grid N is only their conta
   the curl-free part ``||G p_delta - grad p_0||/||grad p_0||``, the divergence-free part
   ``||C^{-n} v_delta - curl v_0||/||curl v_0||`` and the potentials in the gradient norm.
   The thesis states convergence by reference to Theorem 8; the order is that of the
-  estimate (dagger) in the proof of Proposition 1, delta.  Measured: order 1.00 in the
-  asymptotic range for both n.  For a mode parallel to n the real part of lam is parallel
+  estimate (dagger) in the proof of Proposition 1, delta.  Measured (paper configuration):
+  order 1.000-1.0005 over the three finest delta, 1.003-1.028 over all seven, for both
+  fields and both n; the potential bound stays in [1.39, 1.42].  For a mode parallel to n the real part of lam is parallel
   to xi, so the nonlocal parts of that mode equal the local ones exactly (only its
   potential converges, at order 1).
 * ``symbol_check``: the series evaluation of lam against direct half-ball quadrature at
