@@ -36,6 +36,20 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [320, 640, 1280, 2560]
     c_dt: 0.125
+  stationary:            # Theorems 1, 4: stationary non-uniform particles, dt = cfl x Lemma 2/6 bound
+    models: ["I", "II"]
+    layouts: [uniform, graded, jittered]
+    paths: [fixed, "4h", sqrt_h, h2]
+    delta: 0.2
+    N: [160, 320, 640, 1280]
+    cfl: 0.8
+    seed: 0
+  truncation:            # Lemmas 1, 3, 5, 7: operators at the exact solution (no time stepping)
+    layouts: [uniform, graded, jittered]
+    paths: [fixed, "4h", sqrt_h, h2]
+    delta: 0.2
+    N: [320, 640, 1280, 2560, 5120, 10240]
+    seeds: [0, 1, 2, 3]
   # --- stress tests (issue 12): blow-ups are results, never pipeline failures
   stress_cfl:            # dt/dt_bound 0.5, 1, 2, ... then bisection; step-matrix thresholds
     models: ["I", "II"]

@@ -35,6 +35,20 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [160, 320, 640]
     c_dt: 0.125
+  stationary:
+    models: ["I", "II"]
+    layouts: [graded, jittered]
+    paths: [fixed, "4h", h2]
+    delta: 0.2
+    N: [160, 320, 640]
+    cfl: 0.8
+    seed: 0
+  truncation:
+    layouts: [uniform, graded, jittered]
+    paths: [fixed, "4h", sqrt_h, h2]
+    delta: 0.2
+    N: [640, 1280, 2560, 5120]
+    seeds: [0, 1, 2, 3]
   # --- stress tests (issue 12), reduced
   stress_cfl:
     models: ["I", "II"]

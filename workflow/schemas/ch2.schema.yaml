@@ -3,7 +3,8 @@ description: Chapter 2 experiments (thesis section 2.3); one block per experimen
 type: object
 propertyNames:
   enum: [model1_fixed, model1_ac, model2_fixed, model2_ac, model_comparison, work_precision_ch2,
-         stress_cfl, stress_long_time, stress_disorder, stress_horizon, stress_viscosity]
+         stress_cfl, stress_long_time, stress_disorder, stress_horizon, stress_viscosity,
+         stationary, truncation]
 properties:
   work_precision_ch2:
     type: object
@@ -22,6 +23,31 @@ properties:
       T: {type: number, exclusiveMinimum: 0}
       repeats: {type: integer, minimum: 3, description: "timed repetitions (median and spread)"}
       baseline_N_max: {type: integer, minimum: 0, description: "NumPy baseline on the levels N <= this"}
+  stationary:
+    type: object
+    additionalProperties: false
+    required: [models, layouts, paths, N, cfl]
+    properties:
+      models: {type: array, minItems: 1, uniqueItems: true, items: {enum: ["I", "II"]}}
+      layouts: {type: array, minItems: 1, uniqueItems: true, items: {enum: [uniform, graded, jittered]}}
+      paths: {type: array, minItems: 1, uniqueItems: true, items: {enum: [fixed, "4h", sqrt_h, h2]}}
+      delta: {type: number, exclusiveMinimum: 0, default: 0.2, description: "fixed horizon (support radius)"}
+      N: {type: array, minItems: 2, items: {type: integer, minimum: 16}}
+      cfl: {type: number, exclusiveMinimum: 0, maximum: 1,
+            description: "dt = cfl x the Lemma 2 (Model I) or Lemma 6 (Model II) bound on the smallest spacing"}
+      seed: {type: integer, minimum: 0, default: 0, description: "seed of the jittered layout"}
+      T: {type: number, exclusiveMinimum: 0, default: 1.0}
+  truncation:
+    type: object
+    additionalProperties: false
+    required: [layouts, paths, N]
+    properties:
+      layouts: {type: array, minItems: 1, uniqueItems: true, items: {enum: [uniform, graded, jittered]}}
+      paths: {type: array, minItems: 1, uniqueItems: true, items: {enum: [fixed, "4h", sqrt_h, h2]}}
+      delta: {type: number, exclusiveMinimum: 0, default: 0.2, description: "fixed horizon (support radius)"}
+      N: {type: array, minItems: 2, items: {type: integer, minimum: 16}}
+      seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0},
+              description: "jittered layout: each level is the maximum over these realisations"}
   # --- stress experiments (issue 12)
   stress_cfl:
     type: object

@@ -97,3 +97,77 @@ def fig2_4(ds):
 def fig2_5(ds):
     """Figure 2.5: Model I (one-sided B-spline) against Model II, per AC path; m1/m2 as in the thesis."""
     return _figure("fig2_5", ds)
+
+
+LAYOUT_STYLE = {"uniform": ("o", "-"), "graded": ("s", "--"), "jittered": ("^", ":")}
+PATH_COLOR = {"fixed": "C0", "4h": "C1", "sqrt_h": "C2", "h2": "C3"}
+PATH_TEXT = {"fixed": "fixed", "4h": "4h", "sqrt_h": "sqrt(h)", "h2": "h^2"}
+
+
+def fig_stationary(ds):
+    """Theorems 1 and 4: time-extrapolated error against h_bar (fixed) or max(h_bar, delta),
+    one panel per (model, path), one line per layout; the plain error at dt faint."""
+    paths = list(ds.path.values)
+    fig, axes = plt.subplots(ds.sizes["model"], len(paths), figsize=(3.3 * len(paths), 3.0 * ds.sizes["model"]),
+                             squeeze=False)
+    for i, m in enumerate(ds.model.values):
+        for k, p in enumerate(paths):
+            ax = axes[i, k]
+            for lay in ds.layout.values:
+                hbar = ds.h_bar.sel(layout=lay).values
+                x = hbar if p == "fixed" else np.maximum(hbar, ds.delta.sel(path=p).values)
+                mk, ls = LAYOUT_STYLE.get(str(lay), ("x", "-"))
+                sel = {"model": m, "layout": lay, "path": p}
+                ax.loglog(x, ds.error_space.sel(sel).values, ls=ls, marker=mk, label=str(lay))
+                ax.loglog(x, ds.error.sel(sel).values, ls=ls, marker=mk, color="0.6", lw=0.6, ms=2)
+            e = ds.error_space.sel(model=m, layout=ds.layout.values[-1], path=p).values
+            reference_slope(ax, x, e, 1.0)
+            d = r"\delta" if m == "I" else r"\bar\delta"
+            ax.set(xlabel="$\\bar h$" if p == "fixed" else f"$\\max(\\bar h, {d})$",
+                   title=f"Model {m} {'(2.5)' if m == 'I' else '(2.18)'}, "
+                         + (f"${d} = {float(ds.delta.sel(path=p).values[0]):g}$" if p == "fixed"
+                            else f"${d} = {PATH_TEXT[str(p)]}$"))
+            if k == 0:
+                ax.set_ylabel("$\\max_j |U_j - u(x_j, T)|$")
+            if i == 0 and k == 0:
+                ax.legend(fontsize=7)
+    caption(fig, "Theorems 1 (Model I) and 4 (Model II) on stationary particles, c = cos(2x)/3: the "
+                 "Richardson-extrapolated (spatial) error, the plain error at dt = 0.8 x the Lemma 2/6 bound "
+                 "in grey; fixed horizon against the nonlocal solution, delta -> 0 against the local one; "
+                 "expected order 1.")
+    return fig
+
+
+def fig_truncation(ds):
+    """Lemmas 1, 3, 5, 7: sup-norm truncation errors, one panel per quantity, colour = path,
+    line style = layout; only the claimed paths (``tables.TRUNCATION_CLAIMS``)."""
+    from .tables import TRUNCATION_CLAIMS
+
+    qs = [q for q in TRUNCATION_CLAIMS if q in ds.quantity.values]
+    ncol = 3
+    nrow = -(-len(qs) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.0 * ncol, 3.2 * nrow), squeeze=False)
+    for ax, q in zip(axes.ravel(), qs):
+        paths, xname, order = TRUNCATION_CLAIMS[q]
+        for p in paths:
+            if p not in ds.path.values:
+                continue
+            for lay in ds.layout.values:
+                hbar = ds.h_bar.sel(layout=lay).values
+                x = hbar if xname == "h_bar" else np.maximum(hbar, ds.delta.sel(path=p).values)
+                mk, ls = LAYOUT_STYLE.get(str(lay), ("x", "-"))
+                ax.loglog(x, ds.error.sel(quantity=q, layout=lay, path=p).values, ls=ls, marker=mk, ms=3,
+                          color=PATH_COLOR.get(p, "k"),
+                          label=f"{PATH_TEXT[p]}, {lay}" if q == qs[0] else None)
+        reference_slope(ax, x, ds.error.sel(quantity=q, layout=ds.layout.values[-1], path=paths[-1]).values,
+                        order)
+        ax.set(xlabel="$\\bar h$" if xname == "h_bar" else "$\\max(\\bar h, \\delta)$",
+               title=str(ds.description.sel(quantity=q).values), ylabel=q.replace("_", " "))
+        ax.title.set_fontsize(7)
+    for ax in axes.ravel()[len(qs):]:
+        ax.set_visible(False)
+    axes.ravel()[0].legend(fontsize=5, ncol=2)
+    caption(fig, "Lemmas 1, 3 (Model I) and 5, 7 (Model II): the schemes' operators at u = cos x minus the "
+                 "operators they approximate, sup over stationary particles (uniform solid, graded dashed, "
+                 "jittered dotted); the lemmas state order 1 (upper bounds).")
+    return fig

@@ -31,6 +31,20 @@ CHAPTERS = [Chapter(
                                  "Figure 2.5: is Model II more accurate than Model I?")),
                    figures=(Figure("fig2_5", F + "fig2_5", "Thesis Figure 2.5: Model I (one-sided B-spline) "
                                    "against Model II on the AC paths."),)),
+        Experiment("stationary",
+                   tables=(Table("stationary", "nlsph.ch2.tables:stationary_table",
+                                 "stationary: Theorems 1 and 4 on stationary non-uniform particles, observed orders"),),
+                   figures=(Figure("fig_stationary", F + "fig_stationary",
+                                   "Theorems 1 and 4: schemes (2.5), (2.18) on stationary uniform, graded and "
+                                   "jittered particles; time-extrapolated error against h_bar (fixed horizon) "
+                                   "or max(h_bar, delta), expected order 1."),)),
+        Experiment("truncation",
+                   tables=(Table("truncation", "nlsph.ch2.tables:truncation_table",
+                                 "truncation: Lemmas 1, 3, 5, 7, truncation errors on stationary particles "
+                                 "(upper bounds)"),),
+                   figures=(Figure("fig_truncation", F + "fig_truncation",
+                                   "Lemmas 1, 3, 5, 7: truncation errors of schemes (2.5) and (2.18) at the "
+                                   "exact solution against h_bar or max(h_bar, delta); stated order 1."),)),
         # --- stress tests (issue 12): runs expected to blow up end cleanly with a recorded verdict
         Experiment("stress_cfl",
                    tables=(Table("stress_cfl", "nlsph.analysis.stability:table",
