@@ -170,24 +170,27 @@ def maximum_principle(model: int, scheme: int, mu: float, c: float = 0.7, n: int
 
 
 def step_operator(model: str, scheme: int, N: int, R: float, t: float,
-                  mu: float = sources.MU) -> np.ndarray:
+                  mu: float = sources.MU, fields: np.ndarray = sources.FIELDS) -> np.ndarray:
     """The N x N matrix L of one forward-Euler step U^{n+1} = (I - dt L) U^n + dt f at time t.
 
     Positions frozen at x(t) (exact trajectories from the uniform grid); column i is
-    e_i - U^1 of one step with dt = 1, no source, from U^0 = e_i."""
+    e_i - U^1 of one step with dt = 1, no source, from U^0 = e_i.  ``fields`` =
+    (c0, c2, b1) as in ``schemes.simulate`` (default: section 2.3); b1 = 0 keeps the
+    particles on the uniform grid (the closed-form CFL cases of the tests)."""
     kernel = get_kernel(KERNEL[model])
     h = 2.0 * math.pi / N
     s0, c0 = np.sin(0.5 * h * np.arange(N)), np.cos(0.5 * h * np.arange(N))
     from .schemes import positions, simulate
+    fields = np.asarray(fields, float)
     x = np.empty(N)
-    positions(s0, c0, t, x, float(sources.FIELDS[2]))
+    positions(s0, c0, t, x, float(fields[2]))
     coef = np.zeros((2, 3, 3), complex)
     L = np.empty((N, N))
     e = np.zeros(N)
     for i in range(N):
         e[i] = 1.0
         _, u, *_ = simulate(x, e, 1, 1.0, 1 if model == "I" else 2, int(scheme), float(R),
-                            kernel.code, float(mu), coef, sources.FIELDS, 1e300, NO_HISTORY)
+                            kernel.code, float(mu), coef, fields, 1e300, NO_HISTORY)
         L[:, i] = e - u
         e[i] = 0.0
     return L

@@ -35,7 +35,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .. import sources
 from .. import stationary as st
 from ..runs import warm_up as _warm_up
 
@@ -72,19 +71,30 @@ def estimate(cfg: dict) -> dict:
     return {"mem_mb": 300, "runtime": 1}
 
 
-def _sup_errors(x: np.ndarray, R: float) -> dict:
-    t = 0.0
+def _evaluator(x: np.ndarray, K: int = 4):
+    """Real value at t = 0 of a trigonometric polynomial (``sources`` dict) at x, with
+    exp(i k x), |k| <= K, computed once per layout (``sources.evaluate`` at t = 0)."""
+    E = np.exp(1j * np.outer(np.arange(-K, K + 1), x))
+
+    def value(p: dict) -> np.ndarray:
+        out = np.zeros(x.size, complex)
+        for (kx, _), v in p.items():
+            out += v * E[kx + K]
+        return out.real
+    return value
+
+
+def _sup_errors(x: np.ndarray, R: float, value) -> dict:
     u = np.cos(x)
     left = st.upwind_left(x)
     Lh = st.apply_operator("I", x, u, R)
-    Lnl = np.where(left, sources.evaluate(st.model1_flux(R, +1), x, t),
-                   sources.evaluate(st.model1_flux(R, -1), x, t))
-    local = sources.evaluate(st.local_flux(), x, t)
+    Lnl = np.where(left, value(st.model1_flux(R, +1)), value(st.model1_flux(R, -1)))
+    local = value(st.local_flux())
     Ah = st.apply_operator("II", x, u, R, mu=0.0)
     Vh = -st.apply_operator("II", x, u, R, mu=1.0, fields=np.zeros(3))      # max{...} D^h u
     Dh = Vh / st.viscosity_reach(x, R)
-    A = sources.evaluate(st.model2_advection(R), x, t)
-    D = sources.evaluate(st.model2_diffusion(R), x, t)
+    A = value(st.model2_advection(R))
+    D = value(st.model2_diffusion(R))
     diffs = {"lemma1": Lh - Lnl, "lemma3": Lh - local, "lemma5_A": Ah - A, "lemma5_D": Dh - D,
              "lemma7_A": Ah - local, "lemma7_V": Vh}
     return {k: float(np.max(np.abs(v))) for k, v in diffs.items()}
@@ -108,8 +118,9 @@ def run(cfg: dict) -> xr.Dataset:
                 x = st.layout(lay, int(N), seed)
                 hb, hl = st.spacings(x)
                 hbar[b, n], hlow[b, n] = max(hbar[b, n], hb), min(hlow[b, n], hl)
+                value = _evaluator(x)
                 for p in range(len(paths)):
-                    e = _sup_errors(x, float(R[p, n]))
+                    e = _sup_errors(x, float(R[p, n]), value)
                     for q, name in enumerate(QUANTITIES):
                         err[q, b, p, n] = max(err[q, b, p, n], e[name])
     ds = xr.Dataset(
