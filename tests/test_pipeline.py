@@ -227,7 +227,7 @@ def test_up_to_date_after_a_run(quick_run):
 @pytest.mark.slow
 @pytest.mark.parametrize("module,expected", [
     # a figure-only module: its figures, no experiment
-    ("ch2/figures.py", {"fig2_1", "fig2_2", "fig2_3", "fig2_4", "fig2_5"}),
+    ("ch2/figures.py", {"fig2_1", "fig2_2", "fig2_3", "fig2_4", "fig2_5", "fig_stationary", "fig_truncation"}),
     ("ch4/dirichlet1d/figures.py", {"fig4_error", "fig4_profile", "fig4_stability", "fig4_truncation"}),
     # one chapter-3 experiment: it, its table, its figure, the chapter summary; not navier_dynamic
     ("ch3/experiments/navier_steady.py", {"navier_steady", "table_navier_steady", "fig3_navier",

@@ -28,24 +28,29 @@ properties:
     additionalProperties: false
     required: [models, layouts, paths, N, cfl]
     properties:
-      models: {type: array, minItems: 1, uniqueItems: true, items: {enum: ["I", "II"]}}
-      layouts: {type: array, minItems: 1, uniqueItems: true, items: {enum: [uniform, graded, jittered]}}
-      paths: {type: array, minItems: 1, uniqueItems: true, items: {enum: [fixed, "4h", sqrt_h, h2]}}
+      models: {type: array, minItems: 1, uniqueItems: true, items: {enum: ["I", "II"]},
+               description: "I: scheme (2.5), singular kernel; II: scheme (2.18), cubic B-spline"}
+      layouts: {type: array, minItems: 1, uniqueItems: true, items: {enum: [uniform, graded, jittered]},
+                description: "x_j = (j + 1/2) h; s + a sin s at s = j h; (j + theta xi_j) h"}
+      paths: {type: array, minItems: 1, uniqueItems: true, items: {enum: [fixed, "4h", sqrt_h, h2]},
+              description: "fixed horizon delta, or delta = 4h, sqrt(h), h^2 (h = 2 pi / N)"}
       delta: {type: number, exclusiveMinimum: 0, default: 0.2, description: "fixed horizon (support radius)"}
-      N: {type: array, minItems: 2, items: {type: integer, minimum: 16}}
+      N: {type: array, minItems: 2, items: {type: integer, minimum: 16}, description: "particle numbers, h = 2 pi / N"}
       cfl: {type: number, exclusiveMinimum: 0, maximum: 1,
             description: "dt = cfl x the Lemma 2 (Model I) or Lemma 6 (Model II) bound on the smallest spacing"}
       seed: {type: integer, minimum: 0, default: 0, description: "seed of the jittered layout"}
-      T: {type: number, exclusiveMinimum: 0, default: 1.0}
+      T: {type: number, exclusiveMinimum: 0, default: 1.0, description: "final time"}
   truncation:
     type: object
     additionalProperties: false
     required: [layouts, paths, N]
     properties:
-      layouts: {type: array, minItems: 1, uniqueItems: true, items: {enum: [uniform, graded, jittered]}}
-      paths: {type: array, minItems: 1, uniqueItems: true, items: {enum: [fixed, "4h", sqrt_h, h2]}}
+      layouts: {type: array, minItems: 1, uniqueItems: true, items: {enum: [uniform, graded, jittered]},
+                description: "x_j = (j + 1/2) h; s + a sin s at s = j h; (j + theta xi_j) h"}
+      paths: {type: array, minItems: 1, uniqueItems: true, items: {enum: [fixed, "4h", sqrt_h, h2]},
+              description: "fixed horizon delta, or delta = 4h, sqrt(h), h^2 (h = 2 pi / N)"}
       delta: {type: number, exclusiveMinimum: 0, default: 0.2, description: "fixed horizon (support radius)"}
-      N: {type: array, minItems: 2, items: {type: integer, minimum: 16}}
+      N: {type: array, minItems: 2, items: {type: integer, minimum: 16}, description: "particle numbers, h = 2 pi / N"}
       seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0},
               description: "jittered layout: each level is the maximum over these realisations"}
   # --- stress experiments (issue 12)

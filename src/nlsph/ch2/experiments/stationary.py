@@ -14,13 +14,23 @@ every path, with dt proportional to the smallest spacing.
 
 Time stepping.  dt = cfl x the bound of Lemma 2 (h_low / ||c||) or Lemma 6
 (h_low / (2 mu)), then dt = T / ceil(T / dt).  Forward Euler's error is O(dt) = O(h)
-too, with a constant that is not the spatial one: measured, it is 85-95 % of the
-plain error of Model II on the fixed horizon, and elsewhere it cancels part of
-the spatial error (the plain error is then smaller than the spatial one).  Every
+too, with a constant that is not the spatial one: measured (paper config), the
+time-stepping part max_j |U(dt) - U_ext| is about as large as the plain error on the
+fixed horizon, and on some paths it cancels most of the spatial error (Model II,
+uniform, delta_bar = 4h: plain error 4.9e-4, spatial 4.4e-3 at N = 1280).  Every
 level is therefore run with dt and dt/2, and the rate is fitted to the
 Richardson-extrapolated error max_j |2 U(dt/2) - U(dt) - u| (``error_space``), whose
 time-stepping part is O(dt^2); the plain errors at dt and dt/2 and the estimated
-time-stepping part max_j |U(dt) - U_ext| (``time_error``) are stored beside it.
+time-stepping part (``time_error``) are stored beside it.  Check of the
+extrapolation (one-off, N = 320 and 1280, five cases of both models): the
+three-level value (8 U(dt/4) - 6 U(dt/2) + U(dt))/3 gives the same error within
+0.1-2 %, so ``error_space`` is the semi-discrete (spatial) error to that accuracy.
+
+Findings (paper config): every series has least-squares order 0.90-1.08 (order 1
+in the theorems); the lowest is Model I on the graded layout with delta = 0.2
+(0.90, observed 0.97, 0.85, 0.90), where the truncation error of Lemma 1 itself
+approaches order 1 from below (see ``truncation``).  With b = 0 schemes 1 and 2 of
+each model coincide, so the series are per model, not per scheme.
 """
 
 from __future__ import annotations

@@ -22,6 +22,20 @@ piece, exact to rounding).  On the jittered layout each level is the maximum ove
 ``seeds`` realisations (one realisation's sup depends on its most extreme local
 configuration; the maximum over several is steadier from level to level).
 
+Findings (paper config, N = 320 ... 10240).  The Model I lemmas and Lemma 7's
+viscosity term are first order on every layout and path (least squares 0.93-1.06).
+Model II's A^h and D^h are first order against the nonlocal operators on the fixed
+horizon and delta_bar = 4h of the non-uniform layouts, but faster where the
+symmetric sums cancel the O(h_bar) term: order 2 on the uniform layout with
+delta_bar = 4h (neighbours exactly at the horizon, no tail cell) and about 1.5 with
+delta_bar = sqrt(h) (the h_bar^2/delta term of Lemma 5, h^1.5).  A^h - (c u)_x is order
+2 in delta for delta >> h_bar (the antisymmetric kernel's second moment vanishes,
+the thesis' own explanation of Model II's accuracy in section 2.3.3) and order 2 on
+delta_bar = h^2 except on the jittered layout (order 0.95): Lemma 7's O(max(h_bar,
+delta)) for A^h is an upper bound, and Model II's first order in Theorem 4.2 comes
+from the viscosity term.  The lemmas are bounds: the table passes a series when its
+order is at least the stated one minus 0.2 (``tables.bound_rows``).
+
 Which series carry a claim is in ``nlsph.ch2.tables.TRUNCATION_CLAIMS``; the others
 (the local lemmas on the fixed horizon, where the error tends to the O(delta)
 difference of the nonlocal and local operators, and Lemma 5 on delta = h^2, whose
