@@ -15,6 +15,11 @@ EXPECTED = {
     "morris": (2.0, (1.85, 2.15)),         # Proposition 11
     "morris_capped": (np.nan, None),
 }
+# L2(0, 1) (Theorem 12: convergence, no rate stated).  On Omega = (0, 1) ||e||_2 <= ||e||_inf, so the
+# uniform orders of Propositions 9-11 are lower bounds of the L2 orders; they are also the L2 orders
+# because the errors are not confined to the layers (the bulk truncation error is O(delta^2), and the
+# O(1/delta) layer truncation of constant extension shifts the solution by O(delta) everywhere).
+EXPECTED_L2 = EXPECTED
 DISC_FRACTION = 0.05                       # discretization error must be below 5% of the error
 TRUNC_EXPECTED = {                          # order of max |T| in the layer (Lemma 20 and section 4.2)
     "proposed": (0.0, (-0.15, 0.15)),
@@ -34,32 +39,43 @@ def _rows(series, x, err, expected, window, x_name):
 
 
 def rate_table(ds) -> pd.DataFrame:
-    """Error against delta per (kernel, method) and per inhomogeneous route, with the
-    discretization error, its ratio to the error and its observed order in h."""
+    """Error against delta per (kernel, method) and per inhomogeneous route, in the uniform norm
+    (``norm`` = "inf", Propositions 9-11) and in L2(0, 1) (``norm`` = "l2", Theorem 12), with the
+    discretization error in the same norm, its ratio to the error and (uniform norm) its observed
+    order in h."""
     rows = []
     delta = ds["delta"].values
+    l2 = "error_l2_by_kernel" in ds
+
+    def add(series, e, de, do, exp, win):
+        r = _rows(series, delta, e, exp, win, "delta")
+        for k, row in enumerate(r):
+            row.update(discretization_error=de[k], disc_ratio=de[k] / e[k],
+                       disc_order_h=do[k], disc_ok=bool(de[k] < DISC_FRACTION * e[k]))
+        return r
+
+    nan = np.full(delta.size, np.nan)
     for kernel in ds["kernel"].values:
         for method in ds["method"].values:
-            e = ds["error_by_kernel"].sel({"kernel": kernel, "method": method}).values
-            de = ds["discretization_error_by_kernel"].sel({"kernel": kernel, "method": method}).values
-            do = ds["discretization_order"].sel({"kernel": kernel, "method": method}).values
-            exp, win = EXPECTED[str(method)]
-            r = _rows({"case": "homogeneous", "kernel": str(kernel), "method": str(method)},
-                      delta, e, exp, win, "delta")
-            for k, row in enumerate(r):
-                row.update(discretization_error=de[k], disc_ratio=de[k] / e[k],
-                           disc_order_h=do[k], disc_ok=bool(de[k] < DISC_FRACTION * e[k]))
-            rows += r
+            sel = {"kernel": kernel, "method": method}
+            key = {"case": "homogeneous", "kernel": str(kernel), "method": str(method)}
+            rows += add({**key, "norm": "inf"}, ds["error_by_kernel"].sel(sel).values,
+                        ds["discretization_error_by_kernel"].sel(sel).values,
+                        ds["discretization_order"].sel(sel).values, *EXPECTED[str(method)])
+            if l2:
+                rows += add({**key, "norm": "l2"}, ds["error_l2_by_kernel"].sel(sel).values,
+                            ds["discretization_error_l2_by_kernel"].sel(sel).values, nan,
+                            *EXPECTED_L2[str(method)])
         for route in ds["route"].values:
-            e = ds["error_inhomogeneous"].sel({"kernel": kernel, "route": route}).values
-            de = ds["discretization_error_inhomogeneous"].sel({"kernel": kernel, "route": route}).values
-            exp, win = EXPECTED["proposed"]
-            r = _rows({"case": f"inhomogeneous_{route}", "kernel": str(kernel), "method": "proposed"},
-                      delta, e, exp, win, "delta")
-            for k, row in enumerate(r):
-                row.update(discretization_error=de[k], disc_ratio=de[k] / e[k],
-                           disc_order_h=np.nan, disc_ok=bool(de[k] < DISC_FRACTION * e[k]))
-            rows += r
+            sel = {"kernel": kernel, "route": route}
+            key = {"case": f"inhomogeneous_{route}", "kernel": str(kernel), "method": "proposed"}
+            rows += add({**key, "norm": "inf"}, ds["error_inhomogeneous"].sel(sel).values,
+                        ds["discretization_error_inhomogeneous"].sel(sel).values, nan,
+                        *EXPECTED["proposed"])
+            if l2:
+                rows += add({**key, "norm": "l2"}, ds["error_l2_inhomogeneous"].sel(sel).values,
+                            ds["discretization_error_l2_inhomogeneous"].sel(sel).values, nan,
+                            *EXPECTED_L2["proposed"])
     return pd.DataFrame(rows)
 
 
