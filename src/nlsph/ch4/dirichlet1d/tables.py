@@ -27,6 +27,12 @@ TRUNC_EXPECTED = {                          # order of max |T| in the layer (Lem
     "morris": (0.0, (-0.15, 0.15)),
     "morris_capped": (np.nan, None),
 }
+TRUNC_L2_EXPECTED = {                       # order of ||T||_2 (proof of Theorem 12: O(delta^(1/2)))
+    "proposed": (0.5, (0.35, 0.65)),
+    "constant": (-0.5, (-0.65, -0.35)),    # O(1/delta) on the layers
+    "morris": (0.5, (0.35, 0.65)),
+    "morris_capped": (np.nan, None),
+}
 
 
 def _rows(series, x, err, expected, window, x_name):
@@ -105,16 +111,19 @@ def hypotheses_table(ds) -> pd.DataFrame:
 
 def truncation_table(ds) -> pd.DataFrame:
     """max |T| in the bulk (expected O(delta^2)) and in the layer (Lemma 20: O(1) for proposed),
-    with the Lemma 20 ratio max |T| / (delta^3 b_delta + delta^2)."""
+    with the Lemma 20 ratio max |T| / (delta^3 b_delta + delta^2), and ||T||_2 on (0, 1)
+    (region "l2", the O(delta^(1/2)) of the proof of Theorem 12)."""
     rows = []
     delta = ds["delta"].values
     for kernel in ds["kernel"].values:
         for method in ds["method"].values:
             sel = dict(kernel=kernel, method=method)
             ratio = ds["lemma20_ratio"].sel(sel).values
-            for region, var, (exp, win) in (
-                    ("bulk", "truncation_bulk_max", (2.0, (1.85, 2.15))),
-                    ("layer", "truncation_layer_max", TRUNC_EXPECTED[str(method)])):
+            regions = [("bulk", "truncation_bulk_max", (2.0, (1.85, 2.15))),
+                       ("layer", "truncation_layer_max", TRUNC_EXPECTED[str(method)])]
+            if "truncation_l2" in ds:
+                regions.append(("l2", "truncation_l2", TRUNC_L2_EXPECTED[str(method)]))
+            for region, var, (exp, win) in regions:
                 r = _rows({"kernel": str(kernel), "method": str(method), "region": region},
                           delta, ds[var].sel(sel).values, exp, win, "delta")
                 for k, row in enumerate(r):

@@ -7,6 +7,14 @@ integrands are polynomial kernels times a smooth u).  Lemma 20: O(delta^2) in th
 bulk, O(1) in the layer, |T| <= M delta^3 b_delta(x) + O(delta^2); the last bound is
 checked as the ratio sup |T| / (delta^3 b_delta + delta^2), which must stay bounded
 as delta -> 0.
+
+The proof of Theorem 12 uses "a very crude estimate from Lemma 20",
+||T_delta u||_{L2(0, 1)} <= C delta^(1/2): an O(1) truncation error on the two layers
+of width delta.  ``truncation_l2`` measures that norm by composite Gauss-Legendre
+quadrature on panels that break at x = delta and 1 - delta (T is smooth on each
+piece), its quadrature error estimated against twice the panels
+(``truncation_l2_quadrature``).  For constant extension the layer error is O(1/delta),
+so its L2 norm grows like delta^(-1/2).
 """
 
 from __future__ import annotations
@@ -30,6 +38,23 @@ def truncation_error(method, kernel, delta, x, beta_max=BETA_MAX, problem=HOMOGE
     return continuum_apply(method, kernel, delta, problem.u, x, beta_max) - problem.f(np.asarray(x))
 
 
+def truncation_l2(method, kernel, delta, beta_max=BETA_MAX, panels: int = 4, n_gl: int = 8):
+    """||T_delta||_{L2(0, 1)} by Gauss-Legendre on ``panels`` panels per layer and ``5 panels``
+    per unit length of the bulk, breaking at delta and 1 - delta; returns (norm, relative
+    difference to the rule with twice the panels)."""
+    def norm(p):
+        t, wt = np.polynomial.legendre.leggauss(n_gl)
+        nb = max(p, int(np.ceil(5 * p * (1 - 2 * delta))))
+        edges = np.concatenate([np.linspace(0.0, delta, p + 1), np.linspace(delta, 1 - delta, nb + 1)[1:],
+                                np.linspace(1 - delta, 1.0, p + 1)[1:]])
+        lo, hi = edges[:-1, None], edges[1:, None]
+        x = (lo + 0.5 * (hi - lo) * (t + 1)).ravel()
+        w = (0.5 * (hi - lo) * wt).ravel()
+        return float(np.sqrt(w @ truncation_error(method, kernel, delta, x, beta_max) ** 2))
+    n1, n2 = norm(panels), norm(2 * panels)
+    return n2, abs(n2 - n1) / n2
+
+
 def run(cfg: dict) -> xr.Dataset:
     """Profiles T(x = xi delta) and T(x = 1 - xi delta), bulk and layer maxima, Lemma 20 ratio."""
     import xarray as xr
@@ -42,7 +67,7 @@ def run(cfg: dict) -> xr.Dataset:
     xi = 3.0 * np.arange(1, n_xi + 1) / n_xi
     shape = (len(kernels), len(methods), len(deltas))
     prof = np.full(shape + (2, n_xi), np.nan)
-    bulk, layer, ratio = (np.full(shape, np.nan) for _ in range(3))
+    bulk, layer, ratio, tl2, tl2q = (np.full(shape, np.nan) for _ in range(5))
     bound = np.full((len(kernels), n_xi), np.nan)
     for a, kname in enumerate(kernels):
         kernel = get_kernel(kname)
@@ -60,6 +85,7 @@ def run(cfg: dict) -> xr.Dataset:
                 xs = np.concatenate([xl, xr_, xb])
                 ts = np.concatenate([prof[a, b, c, 0], prof[a, b, c, 1], tb])
                 ratio[a, b, c] = (np.abs(ts) / (delta**3 * b_delta(xs, delta, kernel) + delta**2)).max()
+                tl2[a, b, c], tl2q[a, b, c] = truncation_l2(method, kernel, delta, beta_max)
     dims = ("kernel", "method", "delta")
     ds = xr.Dataset(
         {
@@ -69,6 +95,11 @@ def run(cfg: dict) -> xr.Dataset:
             "truncation_layer_max": (dims, layer, {"long_name": "max |T| on the layers d < delta"}),
             "lemma20_ratio": (dims, ratio,
                               {"long_name": "max |T| / (delta^3 b_delta + delta^2) over Omega"}),
+            "truncation_l2": (dims, tl2, {"long_name": "||T_delta||_2 on (0, 1) (Theorem 12 proof: "
+                                                       "O(delta^(1/2)))", "units": "1"}),
+            "truncation_l2_quadrature": (dims, tl2q, {"long_name": "relative change of truncation_l2 "
+                                                                   "when its panels are halved",
+                                                      "units": "1"}),
             "bound_profile": (("kernel", "xi"), bound, {"long_name": "delta^3 b_delta(xi delta)"}),
         },
         coords={"kernel": kernels, "method": methods, "delta": deltas, "side": ["left", "right"],
