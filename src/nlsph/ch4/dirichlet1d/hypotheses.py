@@ -14,7 +14,16 @@ For each (kernel, method, delta), on the grid h = delta/m:
   dense inverse, with |N^-1| <= P^-1 of Theorem 11, for ``proposed`` on grids up to
   ``dense_max`` nodes; the other operators are Z-matrices, N = M(N));
 * Proposition 8: ||N^-1|| in the omega-weighted 2-norm (power iteration with the sparse
-  LU) and ||P^-1||_inf = max v >= ||N^-1||_inf, against delta.
+  LU) and ||P^-1||_inf = max v >= ||N^-1||_inf, against delta;
+* Proposition 7: ||P^-1|| of the comparison operator (4.4) in the omega-weighted 2-norm,
+  finite at each delta (and, as the proof of Proposition 8 needs, bounded in delta);
+* Lemma 18 for ``proposed``, in the continuum: the radial kernel rho of its proof
+  (case 1, constant w: rho(z) = (3/2) z/(z + 1); case 2: rho = max(w - 2 int_0^1 z w, 0)/2)
+  lies below the symmetrised kernel w~^s(x, y) = (w~(x, y) + w~(y, x))/2 of (4.4):
+  ``lemma18_margin`` = min delta^3 (w~^s - rho_delta) over pairs x, y of a grid of
+  (0, 3 delta)^2 with |x - y| < delta (the left layer and its neighbourhood; the right
+  one is its mirror, the bulk has w~^s = w_delta >= rho_delta), and
+  ``lemma18_rho_moment`` = int_R rho(|z|) z^2 dz, which must be positive and finite.
 
 For ``morris`` the end nodes carry u = 0 and are removed before the checks.
 """
@@ -31,7 +40,44 @@ from .operators import BETA_MAX, assemble, b_delta, band_to_sparse
 if TYPE_CHECKING:  # scipy and xarray are imported where used: the parse imports this module
     import xarray as xr
 
-THESIS = "(A2), (A3), (A2s), Lemma 17 (comparison principle), Lemma 19, Theorem 11, Proposition 8"
+THESIS = ("(A2), (A3), (A2s), Proposition 7, Lemma 17 (comparison principle), Lemma 18, Lemma 19, "
+          "Theorem 11, Proposition 8")
+
+
+def lemma18_rho(kernel):
+    """Profile rho(z) of the proof of Lemma 18 (case 1 for a constant w, case 2 otherwise)."""
+    c = kernel.c
+    if c.size == 1:
+        return lambda z: np.where(np.abs(z) < 1, 1.5 * np.abs(z) / (np.abs(z) + 1), 0.0)
+    m1 = float(sum(cp / (p + 2) for p, cp in enumerate(c)))           # int_0^1 z w(z) dz
+    return lambda z: 0.5 * np.maximum(kernel.profile(z) - 2 * m1, 0.0)
+
+
+def lemma18_margin(delta, kernel, n: int = 200, n_gl: int = 40):
+    """(min delta^3 (w~^s - rho_delta) over the sampled pairs, int_R rho(|z|) z^2 dz); see the
+    module docstring."""
+    s = 3 * delta * (np.arange(n) + 0.5) / n
+    X, Y = np.meshgrid(s, s, indexing="ij")
+    z = np.abs(X - Y) / delta
+    inside = z < 1
+    w = kernel.profile(z)
+    bx = b_delta(X, delta, kernel) * delta**3
+    by = b_delta(Y, delta, kernel) * delta**3
+    ws = 0.5 * (np.abs(w - bx) + np.abs(w - by))                      # delta^3 w~^s on |x - y| < delta
+    rho = lemma18_rho(kernel)
+    margin = float((ws - rho(z))[inside].min())
+    # second moment: Gauss-Legendre on the support [0, sigma] of rho, where it is smooth (case 2:
+    # w - 2 int z w is a polynomial there, sigma its root by bisection, w nonincreasing by (A1))
+    sigma = 1.0
+    if kernel.c.size > 1:
+        lo, hi = 0.0, 1.0
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if rho(mid) > 0 else (lo, mid)
+        sigma = lo
+    t, wt = np.polynomial.legendre.leggauss(n_gl)
+    zq = 0.5 * sigma * (t + 1)
+    return margin, float(2 * (0.5 * sigma * wt) @ (rho(zq) * zq**2))
 
 
 def a2s_continuum(x, delta, kernel, n_bisect: int = 60):
@@ -117,6 +163,9 @@ def check_operator(method, kernel, delta, m, dense_max, iters, beta_max=BETA_MAX
     out["comparison_min_solution"] = v.min()
     out["norm_inf_comparison_inverse"] = v.max()
     out["norm2_inverse"] = _power_norm(S, w, iters)
+    out["norm2_comparison_inverse"] = _power_norm(P, w, iters)
+    if method == "proposed":
+        out["lemma18_margin"], out["lemma18_rho_moment"] = lemma18_margin(delta, kernel)
     if method == "proposed" and x.size <= dense_max:
         Pinv = np.linalg.inv(P.toarray())
         Ninv = np.linalg.inv(S.toarray())
@@ -129,7 +178,8 @@ def check_operator(method, kernel, delta, m, dense_max, iters, beta_max=BETA_MAX
 KEYS = ("a2_row_margin", "a3_column_margin", "a3_column_margin_layer", "lemma19_constant",
         "a2s_margin_continuum", "a2s_margin_discrete", "comparison_min_solution",
         "comparison_inverse_min_rel", "theorem11_excess_rel", "norm2_inverse", "norm_inf_inverse",
-        "norm_inf_comparison_inverse", "n_nodes")
+        "norm_inf_comparison_inverse", "norm2_comparison_inverse", "lemma18_margin",
+        "lemma18_rho_moment", "n_nodes")
 
 
 def run(cfg: dict) -> xr.Dataset:

@@ -105,6 +105,11 @@ def hypotheses_table(ds) -> pd.DataFrame:
     df["comparison_ok"] = cmp_ok
     df["theorem11_ok"] = _optional(df["theorem11_excess_rel"] <= tol, dense)
     df["norm2_inverse_max_over_delta"] = df.groupby(["kernel", "method"])["norm2_inverse"].transform("max")
+    if "lemma18_margin" in df:
+        ok18 = (df["lemma18_margin"] >= -tol) & (df["lemma18_rho_moment"] > 0)
+        df["lemma18_ok"] = _optional(ok18, df["method"] == "proposed")
+        df["norm2_comparison_inverse_max_over_delta"] = df.groupby(["kernel", "method"])[
+            "norm2_comparison_inverse"].transform("max")
     df["n_nodes"] = df["n_nodes"].astype(int)
     return df
 

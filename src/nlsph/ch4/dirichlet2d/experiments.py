@@ -5,9 +5,9 @@
 ``dirichlet_2d``        ||u_delta - u||_inf for the methods ``proposed`` (4.10),
                         ``morris`` (4.6) and ``constant`` (4.5) on Ω = [-2,2]^2 \\ U,
                         with the discretization error estimated by halving h at fixed delta;
-                        beside it the L2(Ω) error ``error_l2`` by the cell rule of the grid
-                        (``nlsph.ch4.norms.l2_cells_2d``, with a bound on its quadrature error
-                        from the cells the circle cuts).  The thesis states the 2D orders in the
+                        beside it the L2(Ω) error ``error_l2`` by the cut-cell rule of the
+                        grid (``nlsph.ch4.norms.l2_cells_2d``, with an estimate of its
+                        quadrature error against the plain cell rule).  The thesis states the 2D orders in the
                         uniform norm only (Proposition 12, and the O(delta) of Morris at x* in
                         the layer); ||e||_2 <= |Ω|^(1/2) ||e||_inf makes them lower bounds of
                         the L2 orders (tables.EXPECTED_ORDER_L2).
@@ -130,7 +130,7 @@ def _solve_one(method, delta, N):
 SCALARS = ("error", "error_coarse", "discretization_error", "x1_max", "x2_max", "r_max", "theta_max",
            "truncation_layer", "truncation_bulk", "iterations", "iterations_coarse", "time_s",
            "time_coarse_s", "assemble_s", "n_unknowns", "error_l2", "error_l2_coarse",
-           "discretization_error_l2", "error_l2_quadrature_bound")
+           "discretization_error_l2", "error_l2_quadrature")
 LONG_NAMES = {
     "error": "max over grid nodes of Ω of |u_delta,h - u| on the finer grid (h = delta/(2 h_ratio))",
     "error_coarse": "the same on the coarser grid h = delta/h_ratio",
@@ -140,11 +140,11 @@ LONG_NAMES = {
     "truncation_layer": "max |A_h u - f| over nodes with |x| < 1 + delta (finer grid)",
     "truncation_bulk": "max |A_h u - f| over the other nodes (finer grid)",
     "time_s": "wall time of assembly + preconditioner set-up + GMRES, finer grid",
-    "error_l2": "||u_delta,h - u||_2 on Ω by the cell rule h^2 sum over the nodes of Ω, finer grid",
+    "error_l2": "||u_delta,h - u||_2 on Ω by the cut-cell rule of the grid, finer grid",
     "error_l2_coarse": "the same on the coarser grid h = delta/h_ratio",
-    "discretization_error_l2": "cell-rule L2 norm of u_h - u_{h/2} over the nodes of the coarser grid",
-    "error_l2_quadrature_bound": "bound on the relative error of the cell rule for error_l2 from the "
-                                 "cells cut by the circle (squared norm)",
+    "discretization_error_l2": "cut-cell L2 norm of u_h - u_{h/2} over the nodes of the coarser grid",
+    "error_l2_quadrature": "relative difference of error_l2 by the plain cell rule and by the "
+                           "cut-cell rule (estimate of the quadrature error)",
 }
 
 
@@ -198,7 +198,7 @@ def run_level(lv: dict) -> xr.Dataset:
     out = dict.fromkeys(SCALARS, np.nan)
     Dc, uc, ec = _solve_one(meth, d, Nc)
     out["error_coarse"] = np.abs(ec).max()
-    out["error_l2_coarse"] = l2_cells_2d(ec, Dc.r, Dc.h)[0]
+    out["error_l2_coarse"] = l2_cells_2d(ec, Dc.idx, Dc.N, Dc.h)[0]
     out["iterations_coarse"] = Dc.info["iterations"]
     out["time_coarse_s"] = Dc.info["total_s"]
     D, u, e = Dc, uc, ec
@@ -208,10 +208,10 @@ def run_level(lv: dict) -> xr.Dataset:
         fine[D.idx] = u
         fine = fine.reshape(D.N, D.N)[::2, ::2].ravel()[Dc.idx]
         out["discretization_error"] = np.abs(fine - uc).max()
-        out["discretization_error_l2"] = l2_cells_2d(fine - uc, Dc.r, Dc.h)[0]
+        out["discretization_error_l2"] = l2_cells_2d(fine - uc, Dc.idx, Dc.N, Dc.h)[0]
     k = np.abs(e).argmax()
     out["error"] = np.abs(e[k])
-    out["error_l2"], out["error_l2_quadrature_bound"] = l2_cells_2d(e, D.r, D.h)
+    out["error_l2"], out["error_l2_quadrature"] = l2_cells_2d(e, D.idx, D.N, D.h)
     out["x1_max"], out["x2_max"] = D.x[k]
     out["r_max"] = D.r[k]
     out["theta_max"] = np.arctan2(D.x[k, 1], D.x[k, 0])

@@ -58,6 +58,6 @@ def rate_table(ds: xr.Dataset):
                            truncation_layer=float(s.truncation_layer[k]),
                            time_s=float(s.time_s[k]))
                 if norm == "l2":
-                    row["l2_quadrature_bound"] = float(s.error_l2_quadrature_bound[k])
+                    row["l2_quadrature"] = float(s.error_l2_quadrature[k])
             rows += r
     return pd.DataFrame(rows)
