@@ -47,6 +47,46 @@ def test_fitted_orders(conv, kernel, method, window):
     assert window[0] <= p <= window[1], f"{method}/{kernel}: order {p:.3f} outside {window}"
 
 
+# L2(0, 1) (Theorem 12): ||.||_2 <= ||.||_inf on (0, 1), so Props 9-11 bound the L2 orders from
+# below; the windows are those of the uniform norm (the errors are not confined to the layers)
+L2_ORDERS = [("proposed", (1.85, 2.15)), ("constant", (0.9, 1.2)), ("morris", (1.85, 2.15))]
+
+
+@pytest.mark.parametrize("kernel", ["constant", "linear"])
+@pytest.mark.parametrize("method, window", L2_ORDERS)
+def test_fitted_l2_orders(conv, kernel, method, window):
+    sel = {"kernel": kernel, "method": method}
+    e = conv["error_l2_by_kernel"].sel(sel).values
+    p = lsq_order(conv["delta"].values, e)
+    assert window[0] <= p <= window[1], f"{method}/{kernel}: L2 order {p:.3f} outside {window}"
+    # the quadrature error of the norm is far below the discretization error, itself < 5%
+    rel_disc = conv["discretization_error_l2_by_kernel"].sel(sel).values / e
+    assert np.all(rel_disc < 0.05)
+    assert np.all(conv["error_l2_quadrature"].sel(sel).values < 1e-3)
+
+
+def test_l2_error_recomputed(conv):
+    """error_l2 is the trapezoid L2 norm of the finest-grid error (scipy's rule here), and the
+    inhomogeneous one the same for u = e^x."""
+    from scipy.integrate import trapezoid
+
+    from nlsph.ch4.dirichlet1d.kernels import get_kernel
+    from nlsph.ch4.dirichlet1d.problems import HOMOGENEOUS, INHOMOGENEOUS
+    from nlsph.ch4.dirichlet1d.solve import solve
+
+    m = QUICK["dirichlet_1d"]["m"][-1]
+    x, u = solve("constant", get_kernel("constant"), 0.025, m, HOMOGENEOUS)
+    ref = np.sqrt(trapezoid((u - HOMOGENEOUS.u(x)) ** 2, x))
+    assert float(conv["error_l2"].sel({"method": "constant", "delta": 0.025})) == pytest.approx(ref, rel=1e-12)
+    x, u = solve("proposed", get_kernel("linear"), 0.05, m, INHOMOGENEOUS, route="lifting")
+    ref = np.sqrt(trapezoid((u - INHOMOGENEOUS.u(x)) ** 2, x))
+    got = conv["error_l2_inhomogeneous"].sel({"kernel": "linear", "route": "lifting", "delta": 0.05})
+    assert float(got) == pytest.approx(ref, rel=1e-12)
+    df = rate_table(conv)
+    l2 = df[(df.norm == "l2") & (df["pass"] != "as measured")]
+    assert len(l2) and l2["pass"].astype(bool).all() and l2["disc_ok"].all()
+
+
 def test_primary_variables_are_the_constant_kernel(conv):
     """error(method, delta) is the constant-kernel error on the finest grid: recomputed by a
     direct solve for two (method, delta) pairs, not read back from the dataset."""
@@ -126,6 +166,44 @@ def test_hypotheses(hyp):
     # pin: the uniform bound of Proposition 8 has no explicit constant; 0.12 is the measured
     # maximum 0.1144 (constant method, delta = 0.1) rounded up
     assert (df["norm2_inverse"] < 0.12).all()
+
+
+def test_proposition7_lemma18(hyp):
+    """Proposition 7: ||P^-1|| (weighted 2-norm) finite; Theorem 11's |N^-1 f| <= P^-1 |f| gives
+    ||N^-1|| <= ||P^-1|| in this lattice norm; like ||N^-1|| it approaches 1/pi^2 as delta -> 0
+    (bounded uniformly, as the proof of Proposition 8 needs).  Lemma 18: rho_delta <= w~^s and
+    the second moments of rho in closed form, 5/2 - 3 log 2 (constant w, case 1) and 16/81
+    (linear w, rho = max(4 - 6z, 0), case 2)."""
+    df = hypotheses_table(hyp)
+    assert np.isfinite(df["norm2_comparison_inverse"]).all()
+    assert (df["norm2_inverse"] <= df["norm2_comparison_inverse"] * (1 + 1e-9)).all()
+    for _, g in df.groupby(["kernel", "method"]):
+        g = g.sort_values("delta")
+        assert np.all(np.diff(np.abs(g["norm2_comparison_inverse"].values - 1 / np.pi**2)) > 0)
+    prop = df[df["method"] == "proposed"]
+    assert prop["lemma18_ok"].astype(bool).all()
+    moment = prop.groupby("kernel")["lemma18_rho_moment"].agg(["min", "max"])
+    for kernel, value in (("constant", 2.5 - 3 * np.log(2)), ("linear", 16 / 81)):
+        assert moment.loc[kernel, "min"] == pytest.approx(value, rel=1e-12)
+        assert moment.loc[kernel, "max"] == pytest.approx(value, rel=1e-12)
+
+
+# ||T||_2 on (0, 1): O(delta^(1/2)) in the proof of Theorem 12 (an O(1) error on layers of width
+# delta); O(delta^(-1/2)) for the O(1/delta) layer error of the constant extension
+TRUNC_L2_ORDERS = {"proposed": (0.35, 0.65), "morris": (0.35, 0.65), "constant": (-0.65, -0.35)}
+
+
+def test_truncation_l2_theorem12(trunc):
+    d = trunc["delta"].values
+    for kernel in trunc["kernel"].values:
+        for method, (lo, hi) in TRUNC_L2_ORDERS.items():
+            sel = dict(kernel=kernel, method=method)
+            p = lsq_order(d, trunc["truncation_l2"].sel(sel).values)
+            assert lo <= p <= hi, (kernel, method, p)
+    assert float(trunc["truncation_l2_quadrature"].max()) < 1e-5
+    df = truncation_table(trunc)
+    l2 = df[(df.region == "l2") & (df["pass"] != "as measured")]
+    assert len(l2) and l2["pass"].astype(bool).all()
 
 
 # order in delta of max |T|: bulk O(delta^2); layer O(1) for proposed and Morris (Lemma 20,

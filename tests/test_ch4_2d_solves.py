@@ -94,6 +94,16 @@ def test_fitted_orders(request, levels, method, window):
     assert window[0] <= fit <= window[1], f"{method}: fitted order {fit:.3f}"
     df = rate_table(ds)
     assert df[df.method == method].lsq_order.iloc[0] == pytest.approx(fit)
+    # L2(Ω): ||e||_2 <= |Ω|^(1/2) ||e||_inf, so the uniform orders bound the L2 ones from below;
+    # the same windows (Morris: measured, the thesis states no L2 order)
+    e2 = ds.error_l2.sel({"method": method}).values
+    fit2 = float(np.polyfit(np.log(ds.delta.values), np.log(e2), 1)[0])
+    assert window[0] <= fit2 <= window[1], f"{method}: fitted L2 order {fit2:.3f}"
+    assert np.all(e2 <= np.sqrt(16 - np.pi) * e)
+    assert np.all(ds.error_l2_quadrature.sel({"method": method}).values < 0.02)
+    row = df[(df.method == method) & (df.norm == "l2")]
+    assert row.lsq_order.iloc[0] == pytest.approx(fit2)
+    assert row["pass"].iloc[0] == ("as measured" if method == "morris" else True)
 
 
 @pytest.mark.parametrize("levels", LEVELS)
@@ -127,6 +137,15 @@ def test_refined_level_and_error_map():
                                                    indexing="ij")))
     disc = np.nanmax(np.abs(common.ravel()[Dc.idx] - uc))
     assert float(ds.discretization_error) == pytest.approx(disc, rel=1e-6)
+    # L2 errors: the cut-cell rule of the nodal errors on each grid and of u_h - u_{h/2}
+    from nlsph.ch4.norms import l2_cells_2d
+    D48 = sols[48][0]
+    assert float(ds.error_l2) == pytest.approx(l2_cells_2d(ef.ravel()[D48.idx], D48.idx, 48, D48.h)[0],
+                                               rel=1e-6)
+    assert float(ds.error_l2_coarse) == pytest.approx(l2_cells_2d(ec.ravel()[Dc.idx], Dc.idx, 24, Dc.h)[0],
+                                                      rel=1e-6)
+    l2d = l2_cells_2d(common.ravel()[Dc.idx] - uc, Dc.idx, 24, Dc.h)[0]
+    assert float(ds.discretization_error_l2) == pytest.approx(l2d, rel=1e-6)
     assert 0 < float(ds.discretization_error) < float(ds.error_coarse)
     # the map is the coarse-grid error on |x_i| <= 1.5, NaN in the hole
     x = -2 + Dc.h * np.arange(24)
