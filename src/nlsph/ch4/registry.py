@@ -18,8 +18,8 @@ CHAPTERS = [
         experiments=(
             Experiment("dirichlet_1d",
                        tables=(Table("dirichlet_1d", T1 + "rate_table",
-                                     "Chapter 4, 1D: ||u_delta - u||_inf against delta (Props 9-11), "
-                                     "discretization errors"),),
+                                     "Chapter 4, 1D: ||u_delta - u||_inf (Props 9-11) and "
+                                     "||u_delta - u||_2 (Theorem 12) against delta, discretization errors"),),
                        figures=(Figure("fig4_error", F1 + "fig4_error",
                                        "Props 9-11: ||u_delta - u||_inf against delta; proposed order 2, "
                                        "constant extension order 1, Morris order 2 (capped: 1)."),
@@ -27,13 +27,14 @@ CHAPTERS = [
                                        "Boundary-layer profiles of u_delta - u near x = 0 and x = 1."))),
             Experiment("dirichlet_1d_hypotheses",
                        tables=(Table("dirichlet_1d_hypotheses", T1 + "hypotheses_table",
-                                     "Chapter 4, 1D: (A2), (A3), (A2s), comparison principle, Prop 8 on "
-                                     "the discrete operators"),),
+                                     "Chapter 4, 1D: (A2), (A3), (A2s), Prop 7, comparison principle, "
+                                     "Lemmas 18-19, Theorem 11, Prop 8 on the discrete operators"),),
                        figures=(Figure("fig4_stability", F1 + "fig4_stability",
                                        "Prop 8: the norm of the inverse operators against delta."),)),
             Experiment("dirichlet_1d_truncation",
                        tables=(Table("dirichlet_1d_truncation", T1 + "truncation_table",
-                                     "Chapter 4, 1D: truncation error (Lemma 20), bulk and layer"),),
+                                     "Chapter 4, 1D: truncation error (Lemma 20), bulk and layer, "
+                                     "and its L2 norm (proof of Theorem 12)"),),
                        figures=(Figure("fig4_truncation", F1 + "fig4_truncation",
                                        "Lemma 20: truncation error in the bulk and in the boundary layer."),)),
             # --- stress test (issue 12); also owns the combined stability table of all stress results
@@ -74,7 +75,8 @@ CHAPTERS = [
                                        "§4.2.1: the truncation-error bracket against delta, ours and printed."),)),
             Experiment("dirichlet_2d",
                        tables=(Table("dirichlet_2d", T2 + "rate_table",
-                                     "§4.2.1: max error against delta (expected: thesis Prop. 12 and §4.2.1)"),),
+                                     "§4.2.1: max and L2 error against delta (expected: thesis Prop. 12 "
+                                     "and §4.2.1)"),),
                        figures=(Figure("fig4_2d_error", F2 + "fig4_2d_error",
                                        "§4.2.1: ||u_delta - u||_inf against delta for proposed (order 2), "
                                        "Morris and constant extension."),

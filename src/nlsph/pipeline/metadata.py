@@ -128,6 +128,10 @@ DEFAULTS: dict[str, tuple[str, str]] = {
     # --- ch4 2D
     "assemble_s": ("assembly wall time, finer grid", "s"),
     "error_coarse": ("max error on the coarser grid h = delta / h_ratio", _ONE),
+    "discretization_error_l2": ("cut-cell L2 norm of u_h - u_{h/2}, coarser grid", _ONE),
+    "error_l2": ("||u_delta,h - u||_2 on the domain (cut-cell rule), finer grid", _ONE),
+    "error_l2_coarse": ("||u_delta,h - u||_2 on the coarser grid h = delta / h_ratio", _ONE),
+    "error_l2_quadrature": ("relative estimate of the quadrature error of error_l2", _ONE),
     "error_map": ("u_delta,h - u on the map grid", _ONE),
     "expected_order": ("order the thesis predicts", _ONE),
     "iterations": ("GMRES iterations, finer grid", _ONE),
