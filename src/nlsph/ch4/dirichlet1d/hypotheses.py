@@ -23,7 +23,10 @@ For each (kernel, method, delta), on the grid h = delta/m:
   ``lemma18_margin`` = min delta^3 (w~^s - rho_delta) over pairs x, y of a grid of
   (0, 3 delta)^2 with |x - y| < delta (the left layer and its neighbourhood; the right
   one is its mirror, the bulk has w~^s = w_delta >= rho_delta), and
-  ``lemma18_rho_moment`` = int_R rho(|z|) z^2 dz, which must be positive and finite.
+  ``lemma18_rho_moment`` = int_R rho(|z|) z^2 dz, which must be positive and finite.  The
+  infimum of the margin over all pairs is 0 (approached at x = y -> 0 for the constant w,
+  where w = b_delta for the linear one), so the sampled minimum is a small positive number
+  that depends on the sample grid; the check is its sign.
 
 For ``morris`` the end nodes carry u = 0 and are removed before the checks.
 """
@@ -163,7 +166,9 @@ def check_operator(method, kernel, delta, m, dense_max, iters, beta_max=BETA_MAX
     out["comparison_min_solution"] = v.min()
     out["norm_inf_comparison_inverse"] = v.max()
     out["norm2_inverse"] = _power_norm(S, w, iters)
-    out["norm2_comparison_inverse"] = _power_norm(P, w, iters)
+    # a Z-matrix with a positive diagonal is its own comparison matrix (P = N): same norm
+    z_matrix = (diag > 0).all() and (S - sp.diags(diag)).max() <= 0
+    out["norm2_comparison_inverse"] = out["norm2_inverse"] if z_matrix else _power_norm(P, w, iters)
     if method == "proposed":
         out["lemma18_margin"], out["lemma18_rho_moment"] = lemma18_margin(delta, kernel)
     if method == "proposed" and x.size <= dense_max:
