@@ -22,6 +22,7 @@ discrete operators are exact on quadratics, everywhere, for every delta and h
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -33,6 +34,16 @@ if TYPE_CHECKING:  # scipy is imported where used: the parse imports this module
 
 METHODS = ("proposed", "constant", "morris", "morris_capped")
 BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), notes item 21
+
+
+@lru_cache(maxsize=None)
+def gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes and weights of the n-point Gauss-Legendre rule on [-1, 1], computed once per n
+    (numpy's leggauss solves an eigenproblem at every call); read-only arrays."""
+    t, w = np.polynomial.legendre.leggauss(n)
+    t.flags.writeable = False
+    w.flags.writeable = False
+    return t, w
 
 
 def check_delta(delta: float) -> None:
@@ -141,7 +152,7 @@ def nonlocal_gradient(u, x, delta, a=0.0, b=0.0, n_gl: int = 24):
     Gauss-Legendre with ``n_gl`` points.  Zero outside the layers.
     """
     x = np.atleast_1d(np.asarray(x, float))
-    t, wt = np.polynomial.legendre.leggauss(n_gl)
+    t, wt = gauss_legendre(n_gl)
     out = np.zeros_like(x)
     left, right = x < delta, x > 1 - delta
     L = x[left] + delta
@@ -348,7 +359,7 @@ def continuum_apply(method: str, kernel: Kernel, delta: float, u, x, beta_max: f
     """
     x = np.atleast_1d(np.asarray(x, float))
     A, kappa = method_coefficients(method, x, delta, kernel, beta_max)
-    t, wt = np.polynomial.legendre.leggauss(n_gl)
+    t, wt = gauss_legendre(n_gl)
     ux = u(x)
     total = np.zeros_like(x)
     intK = np.zeros_like(x)

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .kernels import get_kernel
-from .operators import BETA_MAX, b_delta, continuum_apply
+from .operators import BETA_MAX, b_delta, continuum_apply, gauss_legendre
 from .problems import HOMOGENEOUS
 
 if TYPE_CHECKING:  # imported in run(): the parse imports this module (nlsph.ch4.experiments.dirichlet_1d_truncation)
@@ -38,20 +38,22 @@ def truncation_error(method, kernel, delta, x, beta_max=BETA_MAX, problem=HOMOGE
     return continuum_apply(method, kernel, delta, problem.u, x, beta_max) - problem.f(np.asarray(x))
 
 
-def truncation_l2(method, kernel, delta, beta_max=BETA_MAX, panels: int = 4, n_gl: int = 8):
-    """||T_delta||_{L2(0, 1)} by Gauss-Legendre on ``panels`` panels per layer and ``5 panels``
-    per unit length of the bulk, breaking at delta and 1 - delta; returns (norm, relative
-    difference to the rule with twice the panels)."""
-    def norm(p):
-        t, wt = np.polynomial.legendre.leggauss(n_gl)
+def truncation_l2(method, kernel, delta, beta_max=BETA_MAX, panels: int = 2, n_gl: int = 8):
+    """||T_delta||_{L2(0, 1)} by Gauss-Legendre (``n_gl`` points) on ``panels`` panels per layer
+    and ``5 panels`` per unit length of the bulk, breaking at delta and 1 - delta; returns
+    (norm, relative difference to the rule with twice the panels).  Both rules take their
+    values of T from one evaluation."""
+    t, wt = gauss_legendre(n_gl)
+    rules = []
+    for p in (panels, 2 * panels):
         nb = max(p, int(np.ceil(5 * p * (1 - 2 * delta))))
         edges = np.concatenate([np.linspace(0.0, delta, p + 1), np.linspace(delta, 1 - delta, nb + 1)[1:],
                                 np.linspace(1 - delta, 1.0, p + 1)[1:]])
         lo, hi = edges[:-1, None], edges[1:, None]
-        x = (lo + 0.5 * (hi - lo) * (t + 1)).ravel()
-        w = (0.5 * (hi - lo) * wt).ravel()
-        return float(np.sqrt(w @ truncation_error(method, kernel, delta, x, beta_max) ** 2))
-    n1, n2 = norm(panels), norm(2 * panels)
+        rules.append(((lo + 0.5 * (hi - lo) * (t + 1)).ravel(), (0.5 * (hi - lo) * wt).ravel()))
+    T = truncation_error(method, kernel, delta, np.concatenate([x for x, _ in rules]), beta_max)
+    n1 = float(np.sqrt(rules[0][1] @ T[:rules[0][0].size] ** 2))
+    n2 = float(np.sqrt(rules[1][1] @ T[rules[0][0].size:] ** 2))
     return n2, abs(n2 - n1) / n2
 
 
