@@ -36,7 +36,7 @@ from . import check as _check_ch3
 if TYPE_CHECKING:  # imported in run(): the parse imports this module for check()
     import xarray as xr
 
-THESIS = "Theorem 9; notes item 19; readings 28-29"
+THESIS = "Theorem 9; readings 19, 28-29"
 
 
 def check(name: str, cfg: dict) -> None:
