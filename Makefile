@@ -7,18 +7,27 @@ CORES  ?= 2
 # the whole configuration of a run: `make figures CONFIG=my.yaml` (no fallback to config.yaml)
 CONFIG ?= config/config.yaml
 
-.PHONY: help env figures quick test test-slow lint benchmark review report readme clean test-slurm
+.PHONY: help env lock figures quick test test-slow lint benchmark review report readme clean test-slurm
 
 help:  ## this list
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 16
 
-env: $(STAMP)  ## create .venv from pyproject.toml (pinned versions)
+env: $(STAMP)  ## create .venv from requirements.lock (every package at its locked version and hash)
 
-$(STAMP): pyproject.toml
+# every package from the lock, hash-checked; then the project itself, whose dependencies
+# the lock already holds
+$(STAMP): requirements.lock pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	$(BIN)/python -m pip install --quiet --require-hashes --no-deps -r requirements.lock
+	$(BIN)/python -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
+
+# uv, in a venv of its own (build/lock-tools), resolves the lock; nothing in .venv changes
+UV_VERSION := 0.13.8
+lock: $(STAMP)  ## re-resolve requirements.lock, requirements-slurm.lock and workflow/envs/nlsph.yaml (newest versions pyproject.toml and requirements.in allow)
+	test -x build/lock-tools/bin/uv || { $(PYTHON) -m venv build/lock-tools && \
+	    build/lock-tools/bin/python -m pip install --quiet uv==$(UV_VERSION); }
+	$(BIN)/python workflow/scripts/lock.py --uv build/lock-tools/bin/uv
 
 figures: $(STAMP)  ## bring results/ and figures/ up to date for CONFIG (default: the paper sizes)
 	$(BIN)/snakemake -j$(CORES) --configfile $(CONFIG)

@@ -1,4 +1,4 @@
-# SLURM profile (snakemake-executor-plugin-slurm 2.8.0, `pip install -e .[slurm]`):
+# SLURM profile (snakemake-executor-plugin-slurm 2.8.0, `pip install --require-hashes --no-deps -r requirements-slurm.lock`):
 #   snakemake --profile profiles/slurm --configfile config/config.yaml
 # Cluster specifics live here only; threads, mem_mb and runtime of each job are
 # declared in the rules and override the defaults below. On another cluster change

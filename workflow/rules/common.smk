@@ -12,6 +12,7 @@ from nlsph.pipeline.runner.client import HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_
 from nlsph.pipeline.registry import assign_stamps, chapters, plan
 from nlsph.publish.report import rst_text, table_summary
 from nlsph.pipeline.runner.patches import limit_reevaluation_timers
+from snakemake_interface_executor_plugins.settings import DeploymentMethod
 
 SCHEMAS = REPO / "workflow" / "schemas"
 CHAPTERS = chapters()
@@ -40,9 +41,16 @@ if workflow.is_main_process:
 THREAD_ENV = " ".join(f"{v}={{threads}}" for v in THREAD_VARS)
 # and NumPy's hugepage advice off unless the environment sets it (nlsph.pipeline.runner.client)
 HUGEPAGE_ENV = f"{HUGEPAGE_VAR}=${{{{{HUGEPAGE_VAR}:-{HUGEPAGE_DEFAULT}}}}}"
+# `--software-deployment-method conda`: every job runs in the conda environment
+# CONDA_ENV (the versions of requirements.lock; workflow/scripts/lock.py) with its own
+# `python`, and not in the job server, which is this run's interpreter.
+CONDA_ENV = str(REPO / "workflow" / "envs" / "nlsph.yaml")
+_deploy = getattr(workflow, "deployment_settings", None)
+USE_CONDA = _deploy is not None and DeploymentMethod.CONDA in _deploy.deployment_method
+PYTHON = "NLSPH_JOBSERVER=0 python" if USE_CONDA else sys.executable
 RUN = (
     f"{THREAD_ENV} {HUGEPAGE_ENV} NUMBA_CACHE_DIR=.snakemake/numba-cache PYTHONPATH={REPO / 'src'} "
-    f"{sys.executable} -m nlsph.pipeline.jobs"
+    f"{PYTHON} -m nlsph.pipeline.jobs"
 )
 
 
@@ -151,6 +159,8 @@ for _rule, _jobs in RULES.items():
             benchmark:
                 _j.benchmark
             priority: priority(_j)
+            conda:
+                CONDA_ENV
             threads: _j.threads
             resources:
                 mem_mb=_j.resources.get("mem_mb", 1000),
@@ -178,6 +188,8 @@ for _rule, _jobs in RULES.items():
                 level_pattern(_j.benchmark, _j.level)
             wildcard_constraints:
                 level="|".join(re.escape(k) for k in _by),
+            conda:
+                CONDA_ENV
             threads: _j.threads
             resources:
                 mem_mb=_res(_by, "mem_mb"),

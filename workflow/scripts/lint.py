@@ -1,9 +1,9 @@
 """`snakemake --lint`, failing on every finding but one answered here.
 
-Answered: "Specify a conda environment or container for each rule".  The pipeline's
-software is one pinned Python environment (pyproject.toml, installed by `make env`),
-the same for every rule; the machines it targets have no conda, and a container per
-rule would pin nothing more.  Any other lint fails `make lint`.
+Answered: "Specify a conda environment or container for each rule".  Every rule names
+the one conda environment workflow/envs/nlsph.yaml (the versions of requirements.lock,
+docs/environment.md), so the finding is not raised; should a rule lose it, a container
+per rule would pin nothing more than the lock.  Any other lint fails `make lint`.
 """
 import re
 import subprocess

@@ -3,7 +3,7 @@
 # SLURM cluster built on this machine, and check its results equal a local run's.
 #
 #  1. installs (once) Debian's slurm-wlm, slurmdbd, munge and mariadb-server, and the
-#     executor plugin into .venv (`pip install -e .[slurm]`);
+#     executor plugin into .venv at its locked version (requirements-slurm.lock);
 #  2. in private network, mount and PID namespaces (`unshare`): brings up loopback,
 #     starts munged, MariaDB, slurmdbd, slurmctld and slurmd on 127.0.0.1 with the
 #     configuration in workflow/slurm/*.conf.in, registers cluster, account and user
@@ -65,8 +65,8 @@ if [[ "${1:-}" != --inside ]]; then
     want=$(sed -n 's/.*"snakemake-executor-plugin-slurm==\([^"]*\)".*/\1/p' "$REPO/pyproject.toml")
     have=$("$VENV/bin/python" -c 'import importlib.metadata as m; print(m.version("snakemake-executor-plugin-slurm"))' 2>/dev/null || true)
     if [[ -z $want || $have != "$want" ]]; then
-        say "installing the executor plugin (pip install -e .[slurm])"
-        "$VENV/bin/python" -m pip install --quiet -e "$REPO[slurm]"
+        say "installing the executor plugin (requirements-slurm.lock)"
+        "$VENV/bin/python" -m pip install --quiet --require-hashes --no-deps -r "$REPO/requirements-slurm.lock"
     fi
     command -v unshare >/dev/null || die "unshare (util-linux) not found"
     mkdir -p "$REPO/build"
