@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -17,8 +18,9 @@ import xarray as xr
 from nlsph.pipeline import io, metadata
 
 PROVENANCE = ("experiment", "thesis", "thesis_reproduces", "git_commit", "git_dirty",
-              "config_json", "package_versions", "wall_time_s", "created", "host_cpus",
-              "host_cpu")
+              "config_json", "package_versions", "host_cpus", "host_cpu")
+#: what differs between two runs: in results/benchmarks/, never in a result file
+RUN_DEPENDENT = ("wall_time_s", "created")
 CF_ACDD = ("Conventions", "title", "summary", "history", "source", "references",
            "date_created", "license")
 
@@ -38,7 +40,7 @@ def small_dataset() -> xr.Dataset:
 @pytest.fixture
 def written(tmp_path) -> Path:
     return io.write_netcdf(small_dataset(), tmp_path / "ch9" / "demo.nc", experiment="demo",
-                           cfg={"deltas": [0.2, 0.1, 0.05]}, wall_time=1.5, command="pytest")
+                           cfg={"deltas": [0.2, 0.1, 0.05]}, command="pytest")
 
 
 def test_global_attributes(written):
@@ -50,7 +52,10 @@ def test_global_attributes(written):
     assert "Columbia University, 2021" in ds.attrs["references"]
     assert ds.attrs["git_commit"] in ds.attrs["history"] and "pytest" in ds.attrs["history"]
     assert ds.attrs["thesis_reproduces"] == "Prop. 12" and "Prop. 12" in ds.attrs["title"]
-    assert ds.attrs["date_created"] == ds.attrs["created"]
+    assert not set(RUN_DEPENDENT) & set(ds.attrs)
+    commit_date = subprocess.run(["git", "log", "-1", "--format=%cI"], cwd=io._REPO, capture_output=True,
+                                 text=True).stdout.strip()
+    assert ds.attrs["date_created"] == commit_date          # the date of the code, not of the run
     assert json.loads(ds.attrs["config_json"]) == {"deltas": [0.2, 0.1, 0.05]}
     assert ds.attrs["host_cpu"] == io.cpu_model() != ""
 
@@ -91,10 +96,10 @@ def test_undescribed_variable_is_an_error(tmp_path):
     ds = small_dataset().assign(mystery=("delta", np.zeros(3)))
     assert metadata.missing_metadata(ds) == {"mystery": ["long_name", "units"]}
     with pytest.raises(ValueError, match="mystery"):
-        io.write_netcdf(ds, tmp_path / "m.nc", experiment="m", cfg={}, wall_time=0.0)
+        io.write_netcdf(ds, tmp_path / "m.nc", experiment="m", cfg={})
     assert not list(tmp_path.iterdir())
     ds["mystery"].attrs.update(long_name="a described quantity", units="1")
-    io.write_netcdf(ds, tmp_path / "m.nc", experiment="m", cfg={}, wall_time=0.0)
+    io.write_netcdf(ds, tmp_path / "m.nc", experiment="m", cfg={})
 
 
 def test_archived_variable_names_have_defaults():
@@ -112,8 +117,7 @@ def test_archived_variable_names_have_defaults():
 def test_umask_respected(tmp_path, mask):
     old = os.umask(mask)
     try:
-        p = io.write_netcdf(small_dataset(), tmp_path / "u.nc", experiment="u", cfg={},
-                            wall_time=0.0)
+        p = io.write_netcdf(small_dataset(), tmp_path / "u.nc", experiment="u", cfg={})
     finally:
         os.umask(old)
     assert p.stat().st_mode & 0o777 == 0o666 & ~mask
@@ -125,8 +129,7 @@ def test_failed_write_leaves_no_tmp(tmp_path, monkeypatch):
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", boom)
     with pytest.raises(RuntimeError, match="disk full"):
-        io.write_netcdf(small_dataset(), tmp_path / "f.nc", experiment="f", cfg={},
-                        wall_time=0.0)
+        io.write_netcdf(small_dataset(), tmp_path / "f.nc", experiment="f", cfg={})
     assert list(tmp_path.iterdir()) == []
 
 
@@ -186,8 +189,39 @@ def test_package_versions_are_importlib_metadatas_and_cached_per_environment(tmp
 
 def test_code_hash_recorded(tmp_path):
     p = io.write_netcdf(small_dataset(), tmp_path / "h.nc", experiment="h", cfg={},
-                        wall_time=0.0, code_hash="0123abcd")
+                        code_hash="0123abcd")
     assert io.open_result(p).attrs["code_hash"] == "0123abcd"
-    q = io.write_netcdf(small_dataset(), tmp_path / "n.nc", experiment="n", cfg={},
-                        wall_time=0.0)
+    q = io.write_netcdf(small_dataset(), tmp_path / "n.nc", experiment="n", cfg={})
     assert "code_hash" not in io.open_result(q).attrs
+
+
+def test_a_result_file_written_again_is_the_same_bytes(tmp_path):
+    """Nothing in a result depends on when, or in which directory, it was written."""
+    a = io.write_netcdf(small_dataset(), tmp_path / "a" / "ch9" / "x.nc", experiment="x", cfg={"N": 4})
+    time.sleep(1.1)
+    b = io.write_netcdf(small_dataset(), tmp_path / "b" / "ch9" / "x.nc", experiment="x", cfg={"N": 4})
+    assert a.read_bytes() == b.read_bytes()
+    history = io.open_result(a).attrs["history"]
+    assert history.startswith("python -m nlsph.pipeline.jobs x (nlsph at git ")
+    assert not re.search(r"(^|[\s'\"=(])/", history)       # no absolute path
+
+
+def test_the_timing_of_a_result_is_kept_in_benchmarks(tmp_path):
+    assert io.timing_path("results/ch2/model1_fixed.nc") == Path("results/benchmarks/model1_fixed.json")
+    level = tmp_path / "results" / "ch4" / "levels" / "dirichlet_2d" / "constant-0.1.nc"
+    assert io.timing_path(level) == tmp_path / "results" / "benchmarks" / "dirichlet_2d" / "constant-0.1.json"
+    assert np.isnan(io.wall_time(level))
+    io.write_timing(io.timing_path(level), {"wall_time_s": 2.5, "created": io.now_utc()})
+    assert io.wall_time(level) == 2.5
+
+
+def test_every_job_keeps_what_varies_in_benchmarks(quick_config):
+    """Logs and timing files of every job are under results/benchmarks/; a result job's
+    timing file is where io.timing_path looks for it."""
+    from nlsph.pipeline.registry import plan
+
+    jobs = plan(quick_config)
+    for j in jobs:
+        assert j.log.startswith("results/benchmarks/logs/") and j.timing_file.startswith("results/benchmarks/")
+        if j.role in ("run", "level", "merge"):
+            assert j.timing_file == str(io.timing_path(j.outputs["nc"]))

@@ -7,7 +7,7 @@ import textwrap
 import pytest
 import xarray as xr
 
-from nlsph.pipeline import jobs
+from nlsph.pipeline import io, jobs
 
 WARM_S, RUN_S = 0.3, 0.05
 
@@ -51,15 +51,25 @@ def module(tmp_path, monkeypatch):
         sys.modules.pop(name, None)
 
 
+def _nc(tmp_path, name):
+    return tmp_path / "results" / "chX" / f"{name}.nc"
+
+
 def _spec(tmp_path, role, name, module="jit_probe_mod", inputs=()):
-    return {"role": role, "module": module, "cfg": {"x": 1.5}, "inputs": list(inputs),
-            "outputs": {"nc": str(tmp_path / f"{name}.nc")}, "stamp": "s",
+    return {"role": role, "module": module, "cfg": {"x": 1.5}, "inputs": [str(p) for p in inputs],
+            "outputs": {"nc": str(_nc(tmp_path, name))}, "stamp": "s",
             "stamp_file": str(tmp_path / f"{name}.json"), "rule": name, "experiment": name,
+            "timing_file": str(io.timing_path(_nc(tmp_path, name))),
             "code": "c", **({"level": "l1"} if role == "level" else {})}
 
 
+def _record(tmp_path, name):
+    """The job's timing file (results/benchmarks/<name>.json)."""
+    return json.loads(io.timing_path(_nc(tmp_path, name)).read_text())
+
+
 def _timing(tmp_path, name):
-    return json.loads((tmp_path / f"{name}.json").read_text())["timing"]
+    return _record(tmp_path, name)["timing"]
 
 
 @pytest.mark.parametrize("role", ["run", "level"])
@@ -71,17 +81,21 @@ def test_warm_up_is_booked_as_jit_and_not_as_the_computation(module, role):
     t = _timing(module, role)
     assert t["jit_s"] >= WARM_S
     assert RUN_S <= t["compute_s"] < WARM_S
-    with xr.open_dataset(module / f"{role}.nc") as ds:
-        wall = float(ds.attrs["wall_time_s"])
+    with xr.open_dataset(_nc(module, role)) as ds:
+        assert "wall_time_s" not in ds.attrs and "created" not in ds.attrs
+    assert "timing" not in json.loads((module / f"{role}.json").read_text())     # the stamp
+    wall = _record(module, role)["wall_time_s"]
     assert RUN_S <= wall < WARM_S                          # the result's time: the computation only
 
 
 def test_merge_and_modules_without_warm_up_have_no_jit_time(module):
     jobs.execute(_spec(module, "run", "plain", module="no_warm_mod"))
     assert _timing(module, "plain")["jit_s"] < WARM_S / 3
-    jobs.execute(_spec(module, "merge", "merged", inputs=[module / "plain.nc"]))
+    jobs.execute(_spec(module, "merge", "merged", inputs=[_nc(module, "plain")]))
     assert [c[0] for c in sys.modules["jit_probe_mod"].CALLS] == ["merge"]   # a merge computes nothing
     assert _timing(module, "merged")["jit_s"] < WARM_S / 3
+    # a merge's wall time is its levels', read from their timing files
+    assert _record(module, "merged")["wall_time_s"] == _record(module, "plain")["wall_time_s"]
 
 
 #: experiments that import a module with numba kernels but run none of them
@@ -107,3 +121,40 @@ def test_the_experiments_with_compiled_kernels_warm_them_up():
                 missing.append(e.name)
     assert {"model1_fixed", "stress_viscosity", "dirichlet_2d", "work_precision_ch4_2d"} <= set(found)
     assert not missing
+
+
+def test_two_runs_of_a_job_write_the_same_bytes(tmp_path):
+    """A real job (stokes_steady, quick config) run twice as Snakemake runs it (a new
+    process, the spec of the plan), in two directories: its result and its stamp are
+    byte-identical; what differs (date, times) is only in its timing file under
+    results/benchmarks/."""
+    import os
+    import subprocess
+    import time
+
+    from conftest import REPO, load_config
+    from nlsph.pipeline.registry import assign_stamps, plan
+
+    planned = plan(load_config("quick.yaml"))
+    assign_stamps(planned)
+    job = next(j for j in planned if j.rule == "stokes_steady")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NLSPH_")}
+    env |= {"PYTHONPATH": str(REPO / "src"), "NLSPH_JOBSERVER": "0",
+            "NLSPH_CACHE_DIR": str(tmp_path / "cache"), "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    runs = []
+    for name in ("a", "b"):
+        cwd = tmp_path / name
+        cwd.mkdir()
+        out = subprocess.run([sys.executable, "-m", "nlsph.pipeline.jobs", json.dumps(job.spec)], cwd=cwd,
+                             env=env, capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr
+        runs.append(cwd)
+        time.sleep(1.1)                                    # another second: no date may show
+    a, b = runs
+    for f in (job.outputs["nc"], job.stamp_file):
+        assert (a / f).read_bytes() == (b / f).read_bytes(), f
+    ta, tb = (json.loads((r / job.timing_file).read_text()) for r in runs)
+    assert job.timing_file.startswith("results/benchmarks/") and ta["created"] != tb["created"]
+    assert ta["wall_time_s"] > 0 and set(ta["timing"]) >= {"startup_s", "compute_s", "cpu_s", "max_rss_mb"}
+    made = {p.relative_to(a).as_posix() for p in a.rglob("*") if p.is_file()}
+    assert made == {job.outputs["nc"], job.stamp_file, job.timing_file}

@@ -108,7 +108,8 @@ def run_job(tmp_path, path, pythonpath, function, name, role="summary", **env):
     # deferred set-up before the fork)
     outputs = {"out": name} if role == "summary" else {"pdf": f"{name}.pdf", "png": f"{name}.png"}
     spec = {"role": role, "function": f"helper_mod:{function}", "inputs": [],
-            "outputs": outputs, "stamp": "s", "stamp_file": f"{name}.json", "rule": name}
+            "outputs": outputs, "stamp": "s", "stamp_file": f"{name}.json",
+            "timing_file": f"{name}.timing.json", "rule": name}
     environ = dict(os.environ, PYTHONPATH=pythonpath, MARK="m1", **env)
     environ[jobserver.ENV] = path
     for v in jobserver.THREAD_VARS:
@@ -129,7 +130,8 @@ def test_served_job_runs_in_a_fork_with_the_clients_environment(server):
     served_pid = int(log.split("hello from ")[1].split()[0])
     assert served_pid != proc.pid                          # it ran in the server's child
     stamp = json.loads((tmp_path / "a.txt.json").read_text())
-    assert stamp["stamp"] == "s" and stamp["timing"]["startup_s"] < 1.0
+    timing = json.loads((tmp_path / "a.txt.timing.json").read_text())["timing"]
+    assert stamp["stamp"] == "s" and timing["startup_s"] < 1.0
 
 
 def test_failure_propagates_and_leaves_no_stamp(server):
@@ -229,7 +231,7 @@ def test_served_figures_and_compiled_code_equal_a_fresh_process(server):
     # the warm-up figure): its start-up counts the wait
     assert run_job(tmp_path, path, pythonpath, "tiny", "tiny", role="figure").wait(60) == 0
     assert "deferred set-up done" in log.read_text()
-    assert json.loads((tmp_path / "tiny.json").read_text())["timing"]["startup_s"] > 0.2
+    assert json.loads((tmp_path / "tiny.timing.json").read_text())["timing"]["startup_s"] > 0.2
     nowhere = str(tmp_path / "no-server.sock")
     for function in ("drawing", "styled", "compiled"):
         assert run_job(tmp_path, path, pythonpath, function, f"{function}-served").wait(60) == 0

@@ -19,8 +19,7 @@ ARCHIVE = REPO / "results"
 def _write(root: Path, chapter: str, name: str, **attrs) -> Path:
     ds = xr.Dataset({"error": ("delta", np.array([0.1, 0.025]))}, {"delta": [0.2, 0.1]})
     ds.attrs.update(attrs)
-    return io.write_netcdf(ds, root / chapter / f"{name}.nc", experiment=name, cfg={},
-                           wall_time=0.1)
+    return io.write_netcdf(ds, root / chapter / f"{name}.nc", experiment=name, cfg={})
 
 
 def test_manifest_rows_and_file(tmp_path):
@@ -28,7 +27,7 @@ def test_manifest_rows_and_file(tmp_path):
     a = _write(results, "ch2", "model1_fixed")
     io.write_netcdf(xr.Dataset({"error": ("delta", [0.1])}, {"delta": [0.1]}),
                     results / "ch4" / "dirichlet_2d.nc", experiment="dirichlet_2d", cfg={},
-                    wall_time=0.1, code_hash="abc123")
+                    code_hash="abc123")
     (results / "ch3").mkdir()
     (results / "ch3" / "broken.nc").write_bytes(b"not a netCDF file")
     (results / "tables").mkdir()

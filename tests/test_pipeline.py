@@ -13,6 +13,7 @@ import xarray as xr
 import yaml
 
 from conftest import REPO, load_config, planned_jobs, snakemake
+from nlsph.pipeline import io
 from nlsph.pipeline.config import ConfigError, validate_chapter, validate_config
 from nlsph.pipeline.registry import chapters, plan
 
@@ -166,8 +167,10 @@ def test_end_to_end_quick(quick_run):
             ds = xr.open_dataset(root / f"results/{ch.results}/{e.name}.nc")
             assert ds.attrs["git_commit"] == commit, e.name     # the copy's code ran, not the install
             assert ds.attrs["code_hash"] and ds.attrs["job_stamp"]
-            for key in ("config_json", "package_versions", "wall_time_s", "thesis_reproduces"):
+            for key in ("config_json", "package_versions", "thesis_reproduces"):
                 assert key in ds.attrs, (e.name, key)
+            assert "wall_time_s" not in ds.attrs                  # it is in results/benchmarks/
+            assert io.wall_time(root / f"results/{ch.results}/{e.name}.nc") >= 0, e.name
             for f in e.figures:
                 assert (root / f"figures/{f.name}.png").stat().st_size > 0
             for t in e.tables:

@@ -35,8 +35,8 @@ def results(tmp_path) -> Path:
     write_table(df, root / "tables" / "demo_rates.csv", root / "tables" / "demo_rates.md",
                 title="Prop 99: demo orders")
     ds = xr.Dataset({"error": (("delta",), deltas)}, {"delta": deltas})
-    io.write_netcdf(ds, root / "ch9" / "demo_rates.nc", experiment="demo_rates", cfg={},
-                    wall_time=12.5)
+    nc = io.write_netcdf(ds, root / "ch9" / "demo_rates.nc", experiment="demo_rates", cfg={})
+    io.write_timing(io.timing_path(nc), {"wall_time_s": 12.5})      # results/benchmarks/demo_rates.json
     # a table without a result file, and one without fitted orders
     two = pd.DataFrame(series_rows({"path": "4h"}, [0.1, 0.05], [0.2, 0.1], 1, (0.8, 1.2), "h"))
     write_table(two, root / "tables" / "orphan.csv", root / "tables" / "orphan.md",

@@ -55,12 +55,18 @@ RUNS = {"all-cold": (FULL, ["all"], "full", True), "all-warm": (FULL, ["all"], "
 
 
 def job_times(results: Path) -> tuple[float, float, float, int]:
-    """Sum of the jobs' own wall times (stamp phases), CPU seconds and JIT phases (numba's
-    cache loaded, or the kernels compiled), and the job count."""
+    """Sum of the jobs' own wall times (the phases of their timing files,
+    results/benchmarks/<rule>[/<level>].json), CPU seconds and JIT phases (numba's cache
+    loaded, or the kernels compiled), and the job count."""
     wall = cpu = jit = 0.0
     n = 0
-    for js in results.rglob("stamps/**/*.json"):
-        timing = json.loads(js.read_text()).get("timing") or {}
+    for js in results.rglob("benchmarks/**/*.json"):
+        try:
+            timing = json.loads(js.read_text()).get("timing")
+        except (OSError, ValueError, AttributeError):
+            continue
+        if not timing:
+            continue
         wall += sum(timing.get(k, 0.0) for k in ("startup_s", "inputs_s", "jit_s", "compute_s", "write_s"))
         cpu += timing.get("cpu_s", 0.0)
         jit += timing.get("jit_s", 0.0)

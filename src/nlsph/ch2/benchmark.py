@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from nlsph.pipeline.io import open_result
+from nlsph.pipeline.io import open_result, wall_time
 
 
 def benchmark_table(paths, out_csv) -> pd.DataFrame:
@@ -29,7 +29,7 @@ def benchmark_table(paths, out_csv) -> pd.DataFrame:
         # Model II of the comparison is read from model2_ac, not recomputed
         df["reused"] = (df["model"] == "II") & ds.attrs.get("model_II_from", "").startswith(
             "reused") if "model" in df else False
-        df["experiment_wall_time_s"] = ds.attrs["wall_time_s"]
+        df["experiment_wall_time_s"] = wall_time(p)        # results/benchmarks/<experiment>.json
         rows.append(df)
     out = pd.concat(rows, ignore_index=True)
     Path(out_csv).parent.mkdir(parents=True, exist_ok=True)

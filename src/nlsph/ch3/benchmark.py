@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from nlsph.pipeline.io import open_result
+from nlsph.pipeline.io import open_result, wall_time
 from . import symbols
 from .kernels import REGISTRY
 
@@ -61,7 +61,7 @@ def benchmark_table(paths, out_csv, **sizes) -> pd.DataFrame:
         name = ds.attrs["experiment"]
         tsv = p.parents[1] / "benchmarks" / f"{name}.tsv"
         job = float(pd.read_csv(tsv, sep="\t")["s"].iloc[-1]) if tsv.exists() else np.nan
-        rows.append({"kind": "experiment", "name": name, "seconds": ds.attrs["wall_time_s"],
+        rows.append({"kind": "experiment", "name": name, "seconds": wall_time(p),
                      "job_seconds": job})
     if rows:
         rows.append({"kind": "experiment_total", "name": "ch3",

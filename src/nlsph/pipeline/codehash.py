@@ -25,7 +25,10 @@ PACKAGE = SRC.name
 
 #: The version of the result files' format (netCDF attributes and encoding written by
 #: nlsph.pipeline.io, stamps): bump it when a change there should rewrite every result.
-RESULT_FORMAT = 1
+RESULT_FORMAT = 2
+#: 2: no run-dependent attribute (wall_time_s, created; date_created is the commit's date,
+#: history names no path): those moved to results/benchmarks/ (nlsph.pipeline.io)
+
 #: Modules that never change a number: the job runner, the writer of result files (its
 #: format is RESULT_FORMAT), freshness.  Imports of them are not followed, and their
 #: sources enter no code hash, so editing them plans no job.

@@ -6,6 +6,12 @@ never leaves a partial result behind (a killed one may leave the temporary file:
 :func:`remove_stale_tmp` deletes those).  Files are self-describing: CF-1.8 and
 ACDD-1.3 global attributes next to this project's provenance attributes, and a
 ``long_name`` and ``units`` on every variable (:mod:`nlsph.pipeline.metadata`).
+
+A result file holds only what the code and configuration determine, so two runs of the
+same code on the same machine write byte-identical files: no wall time, no date of the
+run, no path of the machine.  What differs between runs (wall times, start-up, CPU,
+memory, the date) is recorded beside it under ``results/benchmarks/``
+(:func:`timing_path`, :func:`write_timing`, :func:`wall_time`).
 """
 
 from __future__ import annotations
@@ -17,7 +23,6 @@ import json
 import os
 import platform
 import re
-import shlex
 import socket
 import subprocess
 import sys
@@ -47,15 +52,21 @@ _TMP_RE = re.compile(r"\.(?P<host>[^.]+)-(?P<pid>\d+)\.[^.]+\.tmp$")
 def git_state(repo: Path = _REPO) -> tuple[str, bool]:
     """Return (commit, dirty) of the repository holding this package; dirty means
     uncommitted changes to tracked files under CODE_PATHS."""
+    commit, _, dirty = _git_state(repo)
+    return commit, dirty
+
+
+def _git_state(repo: Path = _REPO) -> tuple[str, str, bool]:
+    """(commit, its committer date in ISO 8601, dirty); ("unknown", "", True) without git."""
     try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=repo, capture_output=True,
-                                text=True, check=True).stdout.strip()
+        commit, date = subprocess.run(["git", "log", "-1", "--format=%H %cI"], cwd=repo,
+                                      capture_output=True, text=True, check=True).stdout.split()
         status = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--",
                                  *CODE_PATHS], cwd=repo, capture_output=True, text=True,
                                 check=True).stdout
-        return commit, bool(status.strip())
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown", True
+        return commit, date, bool(status.strip())
+    except (OSError, ValueError, subprocess.CalledProcessError):
+        return "unknown", "", True
 
 
 def _dist_fingerprint() -> str:
@@ -143,21 +154,26 @@ def package_versions(modules=None) -> dict[str, str]:
     return out
 
 
-def provenance(experiment: str, cfg: dict, wall_time: float, thesis: str = "",
-               command: str | None = None) -> dict:
+def provenance(experiment: str, cfg: dict, thesis: str = "", command: str | None = None) -> dict:
     """Global attributes recorded in every result file.
 
     The provenance names (``experiment``, ``thesis``, ``thesis_reproduces``,
-    ``git_commit``, ``git_dirty``, ``config_json``, ``package_versions``,
-    ``wall_time_s``, ``created``, ``host_cpus``, ``host_cpu``) are read by the tables, the
-    benchmarks and the reviews and do not change; the CF/ACDD attributes
-    (``Conventions``, ``title``, ``summary``, ``history``, ``source``,
+    ``git_commit``, ``git_dirty``, ``config_json``, ``package_versions``, ``host_cpus``,
+    ``host_cpu``) are read by the tables and the reviews and do not change; the CF/ACDD
+    attributes (``Conventions``, ``title``, ``summary``, ``history``, ``source``,
     ``references``, ``date_created``, ``license``) describe the file to generic tools.
-    ``command`` (default: this process' command line) goes into ``history``.
+
+    Nothing here depends on when or where in the file system the job ran:
+    ``date_created`` is the committer date of ``git_commit`` (``SOURCE_DATE_EPOCH``, if
+    set, wins), i.e. the date of the code that made the file; ``history`` is ``command``
+    (default: the job's entry point and the experiment, no path) and the commit.  The
+    run's own date and times are in ``results/benchmarks/`` (:func:`write_timing`).
     """
-    commit, dirty = git_state()
-    created = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-    command = shlex.join(sys.argv) if command is None else command
+    commit, date, dirty = _git_state()
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch:
+        date = _dt.datetime.fromtimestamp(int(epoch), _dt.timezone.utc).isoformat(timespec="seconds")
+    command = f"python -m nlsph.pipeline.jobs {experiment}" if command is None else command
     what = f" ({thesis})" if thesis else ""
     changes = " with local changes" if dirty else ""
     return {
@@ -166,10 +182,10 @@ def provenance(experiment: str, cfg: dict, wall_time: float, thesis: str = "",
         "summary": (f"Results of the experiment '{experiment}' of the nlsph pipeline, which "
                     f"reproduces {thesis or 'results'} of the thesis {REFERENCES}. The "
                     "configuration is in config_json; every variable has long_name and units."),
-        "history": f"{created} {command} (nlsph at git {commit}{changes})",
+        "history": f"{command} (nlsph at git {commit}{changes})",
         "source": f"nlsph {_nlsph_version()} (python {platform.python_version()}), git {commit}",
         "references": REFERENCES,
-        "date_created": created,
+        "date_created": date,
         "license": LICENSE,
         "experiment": experiment,
         "thesis": THESIS,
@@ -178,11 +194,58 @@ def provenance(experiment: str, cfg: dict, wall_time: float, thesis: str = "",
         "git_dirty": int(dirty),
         "config_json": json.dumps(cfg, sort_keys=True, default=_jsonable),
         "package_versions": json.dumps(package_versions(), sort_keys=True),
-        "wall_time_s": float(wall_time),
-        "created": created,
         "host_cpus": os.cpu_count() or 0,
         "host_cpu": cpu_model(),
     }
+
+
+def timing_path(result) -> Path:
+    """Where the run-dependent record of result file ``result`` is kept.
+
+    ``<results>/<chapter>/<name>.nc`` -> ``<results>/benchmarks/<name>.json`` and a level
+    ``<results>/<chapter>/levels/<name>/<level>.nc`` ->
+    ``<results>/benchmarks/<name>/<level>.json``: beside the job's Snakemake benchmark
+    file (``<name>.tsv``), which is where :mod:`nlsph.pipeline.jobs` writes it.
+    """
+    p = Path(result)
+    if p.parent.parent.name == "levels":
+        return p.parents[3] / "benchmarks" / p.parent.name / f"{p.stem}.json"
+    return p.parents[1] / "benchmarks" / f"{p.stem}.json"
+
+
+def write_timing(path, record: dict) -> Path:
+    """Write a job's run-dependent record (``created``, ``wall_time_s``, ``timing``) as
+    JSON, atomically."""
+    path = Path(path)
+    with atomic_write(path) as tmp:
+        Path(tmp).write_text(json.dumps(record, indent=1, sort_keys=True) + "\n")
+    return path
+
+
+def read_timing(result) -> dict:
+    """The record :func:`write_timing` kept for result file ``result`` ({} if none)."""
+    try:
+        return json.loads(timing_path(result).read_text())
+    except (OSError, ValueError):
+        return {}
+
+
+def wall_time(result) -> float:
+    """Wall time (s) of the computation that wrote result file ``result``: its
+    ``wall_time_s`` in ``results/benchmarks/``; for a file written before result format 2
+    (nlsph.pipeline.codehash.RESULT_FORMAT), which carried it as an attribute, that
+    attribute; NaN if neither."""
+    try:
+        return float(read_timing(result)["wall_time_s"])
+    except (KeyError, TypeError, ValueError):
+        pass
+    try:
+        import netCDF4
+
+        with netCDF4.Dataset(result, "r") as nc:
+            return float(nc.getncattr("wall_time_s"))
+    except (OSError, RuntimeError, AttributeError, ValueError):
+        return float("nan")
 
 
 @lru_cache(maxsize=1)
@@ -326,8 +389,8 @@ def _jsonable(obj):
     raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
 
 
-def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
-                 command: str | None = None, code_hash: str | None = None) -> Path:
+def write_netcdf(ds, path, *, experiment: str, cfg: dict, command: str | None = None,
+                 code_hash: str | None = None) -> Path:
     """Write ``ds`` with provenance to ``path`` atomically (temporary name, then rename).
 
     Parameters
@@ -337,7 +400,7 @@ def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
         are a ``title`` or ``summary`` the experiment set.
     path : path
         Target file; its directory is created.
-    experiment, cfg, wall_time, command
+    experiment, cfg, command
         Recorded as provenance (:func:`provenance`).
     code_hash : str, optional
         Hash of the code that produced the numbers, recorded as the attribute
@@ -370,7 +433,7 @@ def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
     ds = describe(ds)
     own = {k: ds.attrs.pop(k) for k in ("title", "summary") if k in ds.attrs}
     thesis = ds.attrs.pop("thesis_reproduces", "")
-    ds.attrs.update(provenance(experiment, cfg, wall_time, thesis, command))
+    ds.attrs.update(provenance(experiment, cfg, thesis, command))
     ds.attrs.update(own)
     if code_hash is not None:
         ds.attrs["code_hash"] = str(code_hash)
@@ -383,18 +446,23 @@ def write_netcdf(ds, path, *, experiment: str, cfg: dict, wall_time: float,
 
 def run_experiment(module: str, cfg: dict, output, *, experiment: str, inputs=(),
                    code_hash: str | None = None) -> Path:
-    """Import ``module``, call ``run(cfg[, inputs])`` and write the Dataset atomically.
-
-    This is the single entry point behind every experiment rule; ``code_hash``, when
-    given, is recorded in the file (:func:`write_netcdf`).
-    """
+    """Import ``module``, call ``run(cfg[, inputs])`` and write the Dataset atomically,
+    its wall time to :func:`timing_path` (outside the pipeline's jobs,
+    :mod:`nlsph.pipeline.jobs`)."""
     mod = importlib.import_module(module)
     t0 = time.perf_counter()
     ds = mod.run(cfg, *([list(inputs)] if inputs else []))
     wall = time.perf_counter() - t0
-    command = f"{shlex.join(sys.argv)}: nlsph.pipeline.io.run_experiment({module!r}, output={str(output)!r})"
-    return write_netcdf(ds, output, experiment=experiment, cfg=cfg, wall_time=wall,
-                        command=command, code_hash=code_hash)
+    command = f"nlsph.pipeline.io.run_experiment({module!r})"
+    out = write_netcdf(ds, output, experiment=experiment, cfg=cfg, command=command,
+                       code_hash=code_hash)
+    write_timing(timing_path(out), {"created": now_utc(), "wall_time_s": wall})
+    return out
+
+
+def now_utc() -> str:
+    """The current time, UTC, ISO 8601 to the second (for results/benchmarks/)."""
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
 
 
 def open_result(path):

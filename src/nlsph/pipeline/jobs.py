@@ -12,15 +12,19 @@ The spec (built by :func:`nlsph.pipeline.registry.plan`) names the role and what
 Results are written atomically with provenance (:mod:`nlsph.pipeline.io`); last, the job
 writes its stamp file (its stamp and the SHA-256 of each output), which is how a
 later parse knows the outputs are what this code and config produce
-(:mod:`nlsph.pipeline.freshness`).  The stamp file also records where the job's time went
-(``timing``: ``startup_s`` from the process' start to the first line of work, i.e.
-interpreter, imports and the job's own module; ``inputs_s``; ``jit_s``, the module's
-``warm_up(cfg)`` if it has one, which loads its compiled kernels from numba's cache or
-compiles them; ``compute_s``; ``write_s``, and the process' ``cpu_s`` and
-``max_rss_mb``), which is how the per-job overhead is measured (README, job times).
-The result's ``wall_time_s`` is the computation alone: ``run``/``run_level`` after the
-warm-up, so that a job that compiled (an empty cache, or a kernel edited since the cache
-was written) reports the same computation time as one that loaded.
+(:mod:`nlsph.pipeline.freshness`).  Results and stamps hold nothing that differs between
+two runs of the same code; what does is the job's timing file (``timing_file``,
+``results/benchmarks/<rule>[/<level>].json`` beside Snakemake's benchmark file; its log is
+in ``results/benchmarks/logs/``): ``created`` (the date of the run), the result's
+``wall_time_s``, and where the job's time went (``timing``: ``startup_s`` from the
+process' start to the first line of work, i.e. interpreter, imports and the job's own
+module; ``inputs_s``; ``jit_s``, the module's ``warm_up(cfg)`` if it has one, which loads
+its compiled kernels from numba's cache or compiles them; ``compute_s``; ``write_s``, and
+the process' ``cpu_s`` and ``max_rss_mb``), which is how the per-job overhead is measured
+(README, job times).  The result's ``wall_time_s`` is the computation alone:
+``run``/``run_level`` after the warm-up, so that a job that compiled (an empty cache, or a
+kernel edited since the cache was written) reports the same computation time as one that
+loaded; a merge's is the sum of its levels' (read from their timing files).
 """
 
 from __future__ import annotations
@@ -94,8 +98,10 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
     role, outs = spec["role"], spec["outputs"]
     log = logging.getLogger("nlsph.pipeline.jobs")
     log.info("job %s (%s) start", spec["rule"] + (f" [{spec['level']}]" if spec.get("level") else ""), role)
+    io = importlib.import_module("nlsph.pipeline.io")
+    created, wall = io.now_utc(), None
     if role in ("run", "level", "merge"):
-        write_netcdf = importlib.import_module("nlsph.pipeline.io").write_netcdf
+        write_netcdf = io.write_netcdf
         health = importlib.import_module("nlsph.pipeline.health")
         mod = importlib.import_module(spec["module"])
         cfg = spec["cfg"]
@@ -115,7 +121,7 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
             ds = mod.merge(cfg, parts)
         wall = time.perf_counter() - t0
         if role == "merge":                     # the experiment's time is that of its levels
-            wall = sum(float(p.attrs.get("wall_time_s", 0.0)) for p in parts)
+            wall = sum(io.wall_time(p) for p in spec["inputs"])
         ds = health.check_finite(ds)
         clock.lap("compute_s")
         if ds.attrs.get("health_status", "ok") != "ok":
@@ -123,7 +129,7 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
         ds.attrs["code_hash"] = spec["code"]
         ds.attrs["job_stamp"] = spec["stamp"]
         name = spec["experiment"] + (f"[{spec['level']}]" if role == "level" else "")
-        write_netcdf(ds, outs["nc"], experiment=name, cfg=cfg, wall_time=wall)
+        write_netcdf(ds, outs["nc"], experiment=name, cfg=cfg)
     elif role == "table":
         write_table = importlib.import_module("nlsph.analysis.rates").write_table
         write_html = importlib.import_module("nlsph.publish.report").write_html
@@ -154,9 +160,16 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
         raise ValueError(f"unknown job role {role!r}")
     clock.lap("write_s")
     timing = {k: round(v, 4) for k, v in (clock.phases | clock.resources()).items()}
-    write_stamp(spec["stamp_file"], spec["stamp"], list(outs.values()), timing=timing)
+    write_stamp(spec["stamp_file"], spec["stamp"], list(outs.values()))
+    record = {"created": created, "timing": timing} | ({} if wall is None else {"wall_time_s": wall})
+    io.write_timing(spec.get("timing_file") or _timing_file(spec), record)
     log.info("wrote %s", ", ".join(outs.values()))
     log.info("timing %s", " ".join(f"{k}={v:.3f}" for k, v in timing.items()))
+
+
+def _timing_file(spec: dict) -> str:
+    """The timing file of a spec without one: beside its stamp file, ``.timing.json``."""
+    return spec["stamp_file"].removesuffix(".json") + ".timing.json"
 
 
 def main(argv=None, startup_offset: float = 0.0) -> None:

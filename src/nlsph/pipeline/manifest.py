@@ -25,8 +25,7 @@ __all__ = ["COLUMNS", "PROVENANCE", "result_files", "manifest_rows", "write_mani
 COLUMNS = ("path", "experiment", "git_commit", "code_hash", "sha256", "git_dirty", "status")
 #: Provenance attributes every result file carries (:func:`nlsph.pipeline.io.provenance`).
 PROVENANCE = ("experiment", "thesis", "thesis_reproduces", "git_commit", "git_dirty",
-              "config_json", "package_versions", "wall_time_s", "created", "host_cpus",
-              "host_cpu")
+              "config_json", "package_versions", "host_cpus", "host_cpu")
 _SKIP_DIRS = {"tables", "benchmarks", "logs"}
 
 

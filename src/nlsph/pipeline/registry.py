@@ -120,6 +120,16 @@ class Job:
         tail = f"{self.rule}/{self.level}" if self.level else self.rule
         return f"results/stamps/{tail}.json"
 
+    @property
+    def timing_file(self) -> str:
+        """What differs between runs of the job (date, wall times; nlsph.pipeline.jobs),
+        beside its Snakemake benchmark file: for a result, ``nlsph.pipeline.io.timing_path``."""
+        return self.benchmark.removesuffix(".tsv") + ".json"
+
+
+#: job logs: with the benchmarks, as their lines carry times (results/ holds nothing
+#: else that differs between two runs of the same code)
+LOGS = "results/benchmarks/logs"
 
 WORK_PRECISION = ("work_precision_ch2", "work_precision_ch3", "work_precision_ch4_1d", "work_precision_ch4_2d")
 # tables across chapters, built from whichever of their inputs the configuration has
@@ -190,7 +200,7 @@ def plan(config: dict) -> list[Job]:
                     jobs.append(Job(
                         rule=f"{e.name}_level", role="level", block=block, level=lid,
                         outputs={"nc": out}, inputs=[], sources=src, threads=e.threads,
-                        log=f"results/logs/{e.name}/{lid}.log",
+                        log=f"{LOGS}/{e.name}/{lid}.log",
                         benchmark=f"results/benchmarks/{e.name}/{lid}.tsv",
                         resources=estimate(mod, lcfg),
                         spec={"role": "level", "module": modname, "experiment": e.name,
@@ -198,7 +208,7 @@ def plan(config: dict) -> list[Job]:
                 code, src = _hash_for("merge", [modname])
                 jobs.append(Job(
                     rule=e.name, role="merge", block=block, outputs={"nc": result},
-                    inputs=parts, sources=src, log=f"results/logs/{e.name}.log",
+                    inputs=parts, sources=src, log=f"{LOGS}/{e.name}.log",
                     benchmark=f"results/benchmarks/{e.name}.tsv", resources={},
                     spec={"role": "merge", "module": modname, "experiment": e.name,
                           "cfg": cfg, "code": code}))
@@ -207,7 +217,7 @@ def plan(config: dict) -> list[Job]:
                 jobs.append(Job(
                     rule=e.name, role="run", block=block, outputs={"nc": result},
                     inputs=inputs, sources=src, threads=e.threads,
-                    log=f"results/logs/{e.name}.log",
+                    log=f"{LOGS}/{e.name}.log",
                     benchmark=f"results/benchmarks/{e.name}.tsv",
                     resources=estimate(mod, cfg),
                     spec={"role": "run", "module": modname, "experiment": e.name,
@@ -228,7 +238,7 @@ def plan(config: dict) -> list[Job]:
                                                     for t in x.tables],
                         rule=rule, role="figure", block=block, outputs=outs,
                         inputs=[located[i][1] for i in ins], sources=src,
-                        log=f"results/logs/{rule}.log",
+                        log=f"{LOGS}/{rule}.log",
                         benchmark=f"results/benchmarks/{rule}.tsv",
                         spec={"role": "figure", "function": f.function, "caption": f.caption,
                               "code": code}))
@@ -239,7 +249,7 @@ def plan(config: dict) -> list[Job]:
                 code, src = _hash_for("summary", [_split(s.function)[0]])
                 jobs.append(Job(
                     rule=s.name, role="summary", block=block, outputs={"out": s.output},
-                    inputs=ins, sources=src, log=f"results/logs/{s.name}.log",
+                    inputs=ins, sources=src, log=f"{LOGS}/{s.name}.log",
                     benchmark=f"results/benchmarks/{s.name}.tsv",
                     spec={"role": "summary", "function": s.function, "code": code}
                     | ({"cfg": cfg_block[s.name]} if s.name in cfg_block else {})))
@@ -248,7 +258,7 @@ def plan(config: dict) -> list[Job]:
     for j in jobs:
         if j.level is None and seen.setdefault(j.rule, j) is not j:
             raise ValueError(f"registry: two jobs named {j.rule!r} ({seen[j.rule].role} and {j.role})")
-        for f in (*j.outputs.values(), j.log, j.benchmark, j.stamp_file):
+        for f in (*j.outputs.values(), j.log, j.benchmark, j.stamp_file, j.timing_file):
             if files.setdefault(f, j) is not j:
                 raise ValueError(f"registry: {f} is written by both {files[f].rule} and {j.rule}")
     tables = [j.outputs["csv"] for j in jobs if j.role == "table"]
@@ -262,7 +272,7 @@ def plan(config: dict) -> list[Job]:
             ("manifest", "nlsph.pipeline.manifest:job", {"out": "results/MANIFEST.tsv"}, results, "")):
         code, src = _hash_for("summary", [_split(function)[0]])
         jobs.append(Job(rule=name, role="summary", block="global", outputs=outs, inputs=ins, sources=src,
-                        log=f"results/logs/{name}.log", benchmark=f"results/benchmarks/{name}.tsv",
+                        log=f"{LOGS}/{name}.log", benchmark=f"results/benchmarks/{name}.tsv",
                         category="Summaries across chapters", subcategory=name, caption=caption,
                         spec={"role": "summary", "function": function, "code": code}))
     return jobs
@@ -284,7 +294,7 @@ def _table_jobs(tables, located, block, category, owner, default_input=None):
                        caption_tables=[outs["csv"]],
                        rule=f"table_{t.name}", role="table", block=block, outputs=outs,
                        inputs=[located[i][1] for i in ins], sources=src,
-                       log=f"results/logs/table_{t.name}.log",
+                       log=f"{LOGS}/table_{t.name}.log",
                        benchmark=f"results/benchmarks/table_{t.name}.tsv",
                        spec={"role": "table", "function": t.function, "title": t.title, "code": code}))
     return out
@@ -310,4 +320,5 @@ def assign_stamps(jobs: list[Job]) -> None:
                 "inputs": job.inputs, "upstream": upstream}
         job.stamp = hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()[:20]
         job.spec = {**job.spec, "inputs": job.inputs, "outputs": job.outputs,
-                    "stamp": job.stamp, "stamp_file": job.stamp_file, "rule": job.rule}
+                    "stamp": job.stamp, "stamp_file": job.stamp_file, "timing_file": job.timing_file,
+                    "rule": job.rule}

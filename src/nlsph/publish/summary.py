@@ -72,15 +72,10 @@ def _chapters(results: Path) -> dict[str, tuple[str, Path]]:
 
 
 def _wall_time(path: Path | None) -> float:
-    if path is None:
-        return float("nan")
-    try:
-        import netCDF4
+    """The result's wall time, from results/benchmarks/ (nlsph.pipeline.io.wall_time)."""
+    from nlsph.pipeline.io import wall_time
 
-        with netCDF4.Dataset(path, "r") as nc:
-            return float(nc.getncattr("wall_time_s"))
-    except (OSError, RuntimeError, AttributeError, ValueError):
-        return float("nan")
+    return float("nan") if path is None else wall_time(path)
 
 
 def fitted_series(table: pd.DataFrame) -> list[dict]:
@@ -409,7 +404,7 @@ def _kind(rule: str, level: bool) -> str:
 
 def _job_times_block(results: Path) -> str:
     """Per rule family: jobs, total and median job time (Snakemake ``benchmark:`` files),
-    and the median phases each job recorded in its stamp (start-up = interpreter,
+    and the median phases each job recorded in its timing file (start-up = interpreter,
     imports and the job's module; JIT = loading or compiling the compiled kernels, for the
     experiments that have them, and their total; compute = the job's own work)."""
     rows = []
@@ -424,14 +419,18 @@ def _job_times_block(results: Path) -> str:
     if not rows:
         return "(no benchmark files)\n"
     phases = []
-    for js in sorted((results / "stamps").rglob("*.json")):
-        try:
-            timing = json.loads(js.read_text()).get("timing")
-        except (OSError, ValueError):
-            continue
-        if timing:
-            rel = js.relative_to(results / "stamps")
-            phases.append({"kind": _kind(rel.parts[0], len(rel.parts) > 1), **timing})
+    # the jobs' timing files; an archive of result format 1 kept the phases in the stamps
+    for where in ("benchmarks", "stamps"):
+        for js in sorted((results / where).rglob("*.json")):
+            try:
+                timing = json.loads(js.read_text()).get("timing")
+            except (OSError, ValueError, AttributeError):
+                continue
+            if timing:
+                rel = js.relative_to(results / where)
+                phases.append({"kind": _kind(rel.parts[0], len(rel.parts) > 1), **timing})
+        if phases:
+            break
     ph = pd.DataFrame(phases)
     df = pd.DataFrame(rows, columns=["kind", "rule", "s"])
     lines = ["| kind | jobs | total job time (s) | median (s) | max (s) | median start-up (s) "

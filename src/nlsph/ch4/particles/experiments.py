@@ -244,7 +244,6 @@ def merge_dim(dim: int, cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
     es = np.full(shape + (len(seeds),), np.nan)
     norm = np.full((len(ratios), len(deltas)), np.nan)
     npart = np.full((len(ratios), len(deltas)), np.nan)
-    wall = np.full((len(ratios), len(deltas)), np.nan)
     for p in parts:
         ri, di = ratios.index(p.attrs["ratio"]), deltas.index(round(float(p.attrs["delta"]), 12))
         for k in spec:
@@ -252,7 +251,6 @@ def merge_dim(dim: int, cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
         es[:, :, ri, di, :] = p.error_seed.values
         norm[ri, di] = float(p.kernel_normalization)
         npart[ri, di] = float(p.n_particles)
-        wall[ri, di] = float(p.attrs.get("wall_time_s", np.nan))
     dims = ("method", "layout", "ratio", "delta")
     ds = xr.Dataset({k: (dims, v, {"long_name": spec[k][0], "units": spec[k][1]}) for k, v in arrs.items()},
                     coords={"method": methods, "layout": layouts, "ratio": ratios, "delta": deltas,
@@ -263,7 +261,8 @@ def merge_dim(dim: int, cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
                                   {"long_name": "lattice normalisation c of the kernel (1/c - 1: raw "
                                    "second-moment error of the particle-volume quadrature)", "units": "1"})
     ds["n_particles"] = (("ratio", "delta"), npart, {"long_name": "interior particles", "units": "1"})
-    ds["level_time"] = (("ratio", "delta"), wall, {"long_name": "wall time of the level job", "units": "s"})
+    # the levels' wall times are in results/benchmarks/<experiment>/<level>.json, not here:
+    # a result holds only what the code and config determine (nlsph.pipeline.io)
     exp = EXPECTED_ORDER_1D if dim == 1 else EXPECTED_ORDER_2D
     ds["expected_order"] = ("method", [exp[m] for m in methods],
                             {"long_name": "continuum order (thesis; dirichlet_1d/dirichlet_2d)", "units": "1"})
