@@ -210,3 +210,70 @@ def test_runs_that_blew_up_are_compared_by_their_blow_up_step():
     # a run that blew up in one result only is a difference of the step
     rows = review.compare_errors("x", base, _runs([[1e-3, 2e-3], [1e-3, 17.3]], [[-1, 40], [-1, 463]]))
     assert [r.verdict for r in rows if r.quantity == "unstable_step"] == ["DIFFERS"]
+
+
+def _profile_run(root, deltas, x0, scale_at=None):
+    """A dirichlet_1d-like result: an error profile over xi per delta whose value at
+    xi = 0 is a rounding residue (x0 per delta), and a convergence error per delta."""
+    deltas = np.asarray(deltas)
+    xi = np.linspace(0.0, 1.0, 9)
+    prof = 0.12 * np.sin(np.pi * xi / 2)[None, :] * (deltas[:, None] / 0.2) ** 2
+    prof[:, 0] = x0
+    err = 0.5 * deltas ** 2
+    if scale_at is not None:
+        err = np.where(np.isclose(deltas, scale_at), err * 1.05, err)
+    ds = xr.Dataset({"error_profile": (("delta", "xi"), prof), "error": (("delta",), err)},
+                    coords={"delta": deltas, "xi": xi})
+    ds.attrs["config_json"] = '{"deltas": %s}' % list(deltas)
+    (root / "ch4").mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(root / "ch4" / "dirichlet_demo.nc")
+    return root
+
+
+def test_a_profile_is_compared_where_both_runs_computed_it_relative_to_its_scale(tmp_path, capsys):
+    """Archive (4 deltas) against a quick run (2 of them): the profiles agree at the
+    deltas both have although the rounding residues at xi = 0 differ by a factor 2.7
+    (2.6e-12 against 7e-12, the profile's scale 0.12); the same archive with one error
+    five percent off disagrees, and the review names experiment, series and level."""
+    archive = _profile_run(tmp_path / "A", [0.2, 0.1, 0.05, 0.025], 2.6e-12)
+    quick = _profile_run(tmp_path / "B", [0.2, 0.1], 7.0e-12)
+    assert review.main([str(archive), str(quick)]) == 0
+    out = capsys.readouterr().out
+    assert "AGREE" in out and "0.0001 x the series' largest |value|" in out
+    bad = _profile_run(tmp_path / "C", [0.2, 0.1, 0.05, 0.025], 2.6e-12, scale_at=0.1)
+    assert review.main([str(bad), str(quick)]) == 1
+    out = capsys.readouterr().out
+    line = next(ln for ln in out.splitlines() if "DIFFERS" in ln)
+    assert line.split()[:3] == ["dirichlet_demo", "error", "error"] and "delta=0.1" in line
+    assert "0.0476" in line                                # 0.05 / 1.05
+    # a relative difference per entry would have failed the untouched pair on the residue
+    assert review.max_relative_difference([2.6e-12, 0.1], [7e-12, 0.1]) > 0.5
+
+
+def _run_dir(root, *, value=1.0, wall=0.5, attr="x"):
+    ds = xr.Dataset({"error": (("delta",), np.array([0.1, value * 0.025])),
+                     "time_s": (("delta",), np.array([wall, 2 * wall]), {"units": "s"})},
+                    coords={"delta": [0.2, 0.1]})
+    ds.attrs.update(created=f"now {wall}", note=attr)      # provenance differs, note must not
+    (root / "ch9").mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(root / "ch9" / "demo.nc")
+    return root
+
+
+def test_exact_mode_compares_every_number_but_timings(tmp_path, capsys):
+    """--exact (make test-slurm): two runs of the same code agree when only provenance and
+    timing values differ; any other value or attribute makes them disagree."""
+    a = _run_dir(tmp_path / "a")
+    b = _run_dir(tmp_path / "b", wall=0.7)
+    assert review.main([str(a), str(b), "--exact", "--json", str(tmp_path / "v.json")]) == 0
+    assert "1 timing/memory variables" in capsys.readouterr().out
+    import json
+    counts = json.loads((tmp_path / "v.json").read_text())
+    assert counts["equal"] and counts["files"] == 1 and counts["timing_variables"] == 1
+    c = _run_dir(tmp_path / "c", value=1 + 1e-12)
+    assert review.main([str(a), str(c), "--exact"]) == 1
+    assert "error: 1 of 2 values differ" in capsys.readouterr().out
+    assert review.main([str(a), str(c), "--exact", "--rtol", "1e-9"]) == 0
+    d = _run_dir(tmp_path / "d", attr="y")
+    assert review.main([str(a), str(d), "--exact"]) == 1
+    assert "attribute 'note'" in capsys.readouterr().out

@@ -12,7 +12,7 @@
 #     --directory build/slurm $TARGETS` (default `all`: the whole quick config), then
 #     the same targets locally into build/slurm-local; checks that both started from
 #     nothing and ran every planned job, and that sacct shows every submitted job
-#     COMPLETED; compares every netCDF file (compare_results.py);
+#     COMPLETED; compares every netCDF file (python -m nlsph.publish.review --exact);
 #  4. stops every daemon it started (trap on EXIT; the PID namespace then takes down
 #     anything left), so nothing keeps running and nothing under /etc changes.
 #
@@ -289,7 +289,7 @@ echo "local run: $l_done of $n_plan steps; $(n_stamps build/slurm-local) job sta
 
 say "comparing netCDF results (build/slurm vs build/slurm-local)"
 set +e
-python "$HERE/compare_results.py" build/slurm build/slurm-local --rtol "$RTOL" --json "$RUN/log/compare.json"
+python -m nlsph.publish.review build/slurm/results build/slurm-local/results --exact --rtol "$RTOL" --json "$RUN/log/compare.json"
 rc_cmp=$?
 set -e
 # The record of this run (pass or fail), which the README's SLURM paragraph quotes

@@ -1,15 +1,23 @@
-"""Compare two results directories: errors and fitted orders, with stated tolerances.
+"""Compare two results directories: the one tool that compares two runs.
+
+``python -m nlsph.publish.review A B --exact [--rtol X] [--json F]`` (``make
+test-slurm``): two runs of the same code and configuration; every variable and attribute
+of every netCDF file must be equal (:func:`compare_runs`).
 
 ``python -m nlsph.publish.review A B [--experiments name ...] [--rtol-error X]
-[--atol-error Z] [--atol-order Y]`` compares two ``results/`` folders (a fresh run
-and the archive, or the archives of two commits), each holding
+[--atol-error Z] [--atol-order Y]`` (``make review``): errors and fitted orders, with
+stated tolerances, of two ``results/`` folders that may have different configurations
+(a fresh quick run and the archive, or the archives of two commits), each holding
 ``<chapter>/<name>.nc`` and ``tables/<name>.csv``:
 
 * per experiment and per **error series** -- every data variable whose name starts
   with ``error`` or ends with ``_error`` (``error_level``, ``p_error``,
-  ``discretization_error``, ...) -- the largest relative difference
-  ``|a - b| / max(|a|, |b|)`` on the coordinate values both files have (an inner
-  join: the quick config has fewer levels than the paper config);
+  ``discretization_error``, ...) -- the largest scaled difference
+  ``|a - b| / max(|a|, |b|, ZERO_FRACTION * S)`` over the coordinate values both files
+  have (an inner join: the quick config has fewer levels than the paper config, and a
+  profile is compared only at the deltas both runs computed), where ``S`` is the
+  largest ``|value|`` of the series on those coordinates; the row names where the
+  largest difference is (``where``: the coordinates, the level among them);
 * per **rate-table series** -- the rows of ``tables/<name>.csv`` with an
   ``lsq_order``, grouped by the series columns (:func:`series_columns`) -- the
   difference of the fitted least-squares orders, where both sides have the same
@@ -27,6 +35,14 @@ disagreement).
 
 Default tolerances
 ------------------
+Each entry is compared relative to its own size, and entries near zero relative to the
+series' scale: an entry smaller than ``ZERO_FRACTION = 1e-4`` of the series' largest
+value is held to ``rtol * 1e-4 * S`` absolutely.  Such entries are rounding residues of
+exact zeros (the error profile of dirichlet_1d at x = 0: 2.6e-12 in one run, 7.0e-12 in
+the other, where the profile's largest value is 0.12); their relative difference is
+noise, and a change of the numerics shows in the rest of the series.  An error five
+percent off is caught down to ``2e-9 S``.
+
 ``rtol_error = 1e-6`` (with ``atol_error = 1e-13``): the same code and config must
 reproduce an error to the accuracy of its solver, not necessarily to the last bit.
 The direct computations (chapter 2 time stepping, chapter 3 per-mode solves, the 1D
@@ -72,20 +88,25 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import xarray as xr
 
-__all__ = ["RTOL_ERROR", "ATOL_ERROR", "ATOL_ORDER", "Row", "Review", "series_columns",
-           "series_label", "is_error_name", "max_relative_difference", "compare_errors",
+__all__ = ["RTOL_ERROR", "ATOL_ERROR", "ATOL_ORDER", "ZERO_FRACTION", "Row", "Review", "series_columns",
+           "series_label", "is_error_name", "scaled_differences", "max_relative_difference",
+           "compare_errors",
            "compare_rate_tables", "compare_results", "format_review", "main"]
 
 RTOL_ERROR = 1e-6
 ATOL_ERROR = 1e-13
 ATOL_ORDER = 1e-4
+#: entries below this fraction of their series' largest |value| are compared absolutely
+ZERO_FRACTION = 1e-4
 
 #: Columns of a rate table that are per level or per fit, never part of a series key.
 RATE_COLUMNS = ("level", "x_name", "x", "error", "observed_order", "lsq_order",
@@ -102,6 +123,7 @@ class Row:
     max_difference: float
     tolerance: str
     verdict: str
+    where: str = ""
 
     @property
     def failed(self) -> bool:
@@ -156,14 +178,41 @@ def _fmt_key(v) -> str:
     return str(v)
 
 
-def max_relative_difference(a, b, *, atol: float = 0.0) -> float:
-    """max over entries of ``|a - b| / max(|a|, |b|)``, ignoring entries within ``atol``.
+def scaled_differences(a, b, *, atol: float = 0.0, zero_fraction: float = 0.0) -> np.ndarray:
+    """``|a - b| / max(|a|, |b|, zero_fraction * S)`` per entry, ``S`` the largest
+    ``|value|`` of both arrays; 0 where ``|a - b| <= atol`` or both are NaN, ``inf``
+    where a NaN stands against a number.
+
+    Examples
+    --------
+    >>> scaled_differences([1.0, 2.0], [1.0, 2.2])
+    array([0.        , 0.09090909])
+    >>> scaled_differences([1e-12, 0.1], [3e-12, 0.1], zero_fraction=1e-4)   # 2e-12 / 1e-5
+    array([2.e-07, 0.e+00])
+    """
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    nan_a, nan_b = np.isnan(a), np.isnan(b)
+    with np.errstate(invalid="ignore"):
+        both = np.abs(np.where(nan_a | nan_b, 0.0, np.maximum(np.abs(a), np.abs(b))))
+        S = float(both.max()) if both.size else 0.0
+        scale = np.maximum(both, zero_fraction * S)
+        diff = np.abs(np.where(nan_a | nan_b, 0.0, a - b))
+        rel = np.where(diff <= atol, 0.0, diff / np.where(scale > 0, scale, 1.0))
+    return np.where(nan_a != nan_b, np.inf, rel)
+
+
+def max_relative_difference(a, b, *, atol: float = 0.0, zero_fraction: float = 0.0) -> float:
+    """max over entries of :func:`scaled_differences` (``|a - b| / max(|a|, |b|)`` by
+    default), ignoring entries within ``atol``.
 
     Parameters
     ----------
     a, b : array_like, same shape
     atol : float, optional
         Entries with ``|a - b| <= atol`` count as equal (rounding-level values).
+    zero_fraction : float, optional
+        Entries below this fraction of the arrays' largest ``|value|`` are compared
+        relative to that fraction of it (:data:`ZERO_FRACTION` in a review).
 
     Returns
     -------
@@ -176,18 +225,18 @@ def max_relative_difference(a, b, *, atol: float = 0.0) -> float:
     >>> max_relative_difference([1.0, 2.0], [1.0, 2.2])
     0.0909...
     """
-    a, b = np.asarray(a, float).ravel(), np.asarray(b, float).ravel()
-    if a.size == 0:
-        return float("nan")
-    nan_a, nan_b = np.isnan(a), np.isnan(b)
-    if np.any(nan_a != nan_b):
-        return float("inf")
-    keep = ~nan_a
-    a, b = a[keep], b[keep]
-    diff = np.abs(a - b)
-    scale = np.maximum(np.abs(a), np.abs(b))
-    rel = np.where(diff <= atol, 0.0, diff / np.where(scale > 0, scale, 1.0))
-    return float(rel.max()) if rel.size else 0.0
+    rel = scaled_differences(np.ravel(a), np.ravel(b), atol=atol, zero_fraction=zero_fraction)
+    return float(rel.max()) if rel.size else float("nan")
+
+
+def _where(da, flat_index: int) -> str:
+    """``dim=value`` of entry ``flat_index`` of DataArray ``da`` (its level among them)."""
+    idx = np.unravel_index(flat_index, da.shape)
+    parts = []
+    for dim, i in zip(da.dims, idx, strict=True):
+        value = da[dim].values[i] if dim in da.coords else i
+        parts.append(f"{dim}={_fmt_key(value.item() if hasattr(value, 'item') else value)}")
+    return ", ".join(parts)
 
 
 def is_error_name(name: str) -> bool:
@@ -248,9 +297,12 @@ def compare_errors(experiment: str, ds_a, ds_b, *, rtol: float = RTOL_ERROR,
         if va.size == 0:
             rows.append(Row(experiment, name, "error", float("nan"), tol, "not compared"))
             continue
-        rel = max_relative_difference(va.values, vb.values, atol=atol)
+        rels = scaled_differences(va.values, vb.values, atol=atol, zero_fraction=ZERO_FRACTION)
+        worst = int(np.argmax(rels)) if rels.size else 0
+        rel = float(rels.ravel()[worst]) if rels.size else 0.0
         rows.append(Row(experiment, name, "error", rel, tol,
-                        "ok" if rel <= rtol else "DIFFERS"))
+                        "ok" if rel <= rtol else "DIFFERS",
+                        where=_where(va, worst) if rel > 0 else ""))
     return rows
 
 
@@ -395,6 +447,162 @@ def compare_results(a, b, experiments=None, *, rtol_error: float = RTOL_ERROR,
     return review
 
 
+
+
+# ---------------------------------------------------------------- exact comparison of two runs
+# `--exact`: two runs of the same code and config (SLURM against local, make test-slurm)
+# must have computed every number the same; the review above compares errors and orders
+# of runs whose configurations may differ.
+
+# Attributes that describe the run, not the result.
+PROVENANCE_ATTRS = {
+    "created", "date_created", "date_modified", "date_issued", "history",
+    "wall_time_s", "host_cpus", "host_cpu", "hostname", "git_commit", "git_dirty",
+    "package_versions", "code_hash", "command",
+    "source",            # "nlsph 0.1.0 (python 3.11.7), git <commit>"
+}
+# Timing and memory of the run, by the project's conventions: names ending in ``_s``
+# (seconds: time_s, assemble_s, baseline_spread_s, ...) or starting with ``peak_rss``;
+# variables whose units are a unit of time (the models' time is nondimensional, units
+# "1", so "s"/"ns" is always wall time: run_time, ns_per_interaction, time_solve,
+# level_time, ...); and ratios of wall times.
+TIMING_NAME = re.compile(r"(_s$|^peak_rss)")
+TIME_UNITS = {"s", "ms", "us", "ns", "seconds"}
+FROM_WALL_TIMES = {"speedup_over_baseline"}   # baseline_time_s / time_s
+
+
+# No estimate needs a tolerance of its own: scipy's onenormest and pyamg's spectral-radius
+# estimate once drew from NumPy's unseeded global generator (1D particle condition numbers
+# moved by up to 25 % between runs, 2D particle errors by 9e-11); every job now seeds it
+# (nlsph.pipeline.jobs._seed_global_rngs) and the 1D ||A||_1 is exact, so reruns are bit-identical.
+
+
+def is_timing(name: str, var) -> bool:
+    """Whether ``var`` measures the run (wall time, memory) rather than the result."""
+    return (bool(TIMING_NAME.search(name)) or name in FROM_WALL_TIMES
+            or str(var.attrs.get("units", "")).strip() in TIME_UNITS)
+
+
+def _same_attr(a, b) -> bool:
+    try:
+        return bool(np.array_equal(np.asarray(a), np.asarray(b)))
+    except Exception:  # noqa: BLE001 - attributes of mixed types
+        return str(a) == str(b)
+
+
+def _attr_diffs(where: str, a: dict, b: dict) -> list[str]:
+    out = []
+    for key in sorted((set(a) | set(b)) - PROVENANCE_ATTRS):
+        if key not in a or key not in b:
+            out.append(f"{where}: attribute {key!r} only in {'first' if key in a else 'second'} run")
+        elif not _same_attr(a[key], b[key]):
+            out.append(f"{where}: attribute {key!r}: {str(a[key])[:60]!r} != {str(b[key])[:60]!r}")
+    return out
+
+
+def _value_diff(name: str, a: xr.DataArray, b: xr.DataArray, rtol: float) -> str | None:
+    if a.dims != b.dims or a.shape != b.shape:
+        return f"{name}: dims/shape {a.dims}{a.shape} != {b.dims}{b.shape}"
+    x, y = a.values, b.values
+    if x.dtype.kind in "fc" or y.dtype.kind in "fc":
+        equal = np.isclose(x, y, rtol=rtol, atol=0.0, equal_nan=True) if rtol else (
+            (x == y) | (np.isnan(x) & np.isnan(y)))
+        if not np.all(equal):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                rel = np.abs(x - y) / np.maximum(np.abs(x), np.abs(y))
+            n_bad = int(np.size(equal) - np.count_nonzero(equal))
+            return (f"{name}: {n_bad} of {np.size(equal)} values differ, "
+                    f"max relative difference {np.nanmax(np.where(equal, 0.0, rel)):.3e}")
+        return None
+    if not np.array_equal(x, y):
+        return f"{name}: values differ"
+    return None
+
+
+def _shape_diff(name: str, a, b) -> str | None:
+    """Timing variables: same dimensions, shape and NaN pattern; values not compared."""
+    if a.dims != b.dims or a.shape != b.shape:
+        return f"{name}: dims/shape {a.dims}{a.shape} != {b.dims}{b.shape}"
+    x, y = np.asarray(a.values), np.asarray(b.values)
+    if x.dtype.kind in "fc" and not np.array_equal(np.isnan(x), np.isnan(y)):
+        return f"{name}: NaN in different places"
+    return None
+
+
+def compare_file(fa: Path, fb: Path, rtol: float = 0.0) -> tuple[list[str], list[str], int]:
+    """(differences, timing variables (values not compared), number of variables compared)."""
+    diffs, skipped = [], []
+    with xr.open_dataset(fa, decode_times=False) as a, xr.open_dataset(fb, decode_times=False) as b:
+        a, b = a.load(), b.load()
+        diffs += _attr_diffs("global", a.attrs, b.attrs)
+        if dict(a.sizes) != dict(b.sizes):
+            diffs.append(f"dimensions {dict(a.sizes)} != {dict(b.sizes)}")
+        names_a, names_b = set(a.variables), set(b.variables)
+        for name in sorted(names_a ^ names_b):
+            diffs.append(f"{name}: only in {'first' if name in names_a else 'second'} run")
+        compared = 0
+        for name in sorted(names_a & names_b):
+            if is_timing(name, a[name]) or is_timing(name, b[name]):
+                skipped.append(name)
+                msg = _shape_diff(name, a[name].variable, b[name].variable)
+                if msg:
+                    diffs.append(msg)
+                continue
+            msg = _value_diff(name, a[name].variable, b[name].variable, rtol)
+            if msg:
+                diffs.append(msg)
+            diffs += _attr_diffs(name, a[name].attrs, b[name].attrs)
+            compared += 1
+    return diffs, skipped, compared
+
+
+def compare_runs(first, second, rtol: float = 0.0) -> tuple[int, dict]:
+    """Every netCDF file of two results directories, variable by variable (``--exact``).
+
+    Prints one line per file and the differences; returns the exit status (1 when
+    anything disagrees) and the counts (``--json``).  Each file must exist on both sides
+    with the same variables, coordinates, dimensions, values (exact unless ``rtol``;
+    NaN equals NaN) and attributes, except the provenance in :data:`PROVENANCE_ATTRS`
+    and the values of timing variables (:func:`is_timing`: only their shape and NaN
+    pattern).
+    """
+    first, second = Path(first), Path(second)
+    files_a = {f.relative_to(first) for f in first.rglob("*.nc")}
+    files_b = {f.relative_to(second) for f in second.rglob("*.nc")}
+    problems: dict[str, list[str]] = {}
+    if not files_a and not files_b:
+        print(f"compare: no netCDF files under {first} or {second}")
+        return 1, {"equal": False, "files": 0}
+    for f in sorted(files_a ^ files_b):
+        problems[str(f)] = [f"only in {first if f in files_a else second}"]
+    n_vars = n_timing = 0
+    for f in sorted(files_a & files_b):
+        diffs, skipped, compared = compare_file(first / f, second / f, rtol)
+        n_vars += compared
+        n_timing += len(skipped)
+        note = f" (timing, values not compared: {', '.join(skipped)})" if skipped else ""
+        print(f"  {'DIFFERS' if diffs else 'equal  '}  {f}  {compared} variables{note}")
+        if diffs:
+            problems[str(f)] = diffs
+    if problems:
+        print(f"\ncompare: {first} and {second} DISAGREE in {len(problems)} file(s):")
+        for f, diffs in problems.items():
+            print(f"  {f}")
+            for d in diffs:
+                print(f"      {d}")
+    counts = {"equal": not problems, "rtol": rtol, "files": len(files_a | files_b),
+              "variables": n_vars, "timing_variables": n_timing, "differing_files": sorted(problems)}
+    if problems:
+        return 1, counts
+    tol = "exactly" if not rtol else f"to rtol={rtol:g}"
+    print(f"compare: {len(files_a)} netCDF files, {n_vars} variables and coordinates "
+          f"equal {tol}; {n_timing} timing/memory variables: same shape and NaN pattern, "
+          f"values not compared ({first} vs {second})")
+    return 0, counts
+
+
+
+
 def _shown_rows(rows: list[Row], all_rows: bool) -> list[Row]:
     """Compared rows as they are; the others counted per (experiment, quantity, verdict)."""
     if all_rows:
@@ -421,14 +629,17 @@ def format_review(review: Review, all_rows: bool = False) -> str:
     Rows that were not compared (``not compared``, ``only in A/B``) are counted per
     experiment unless ``all_rows``.
     """
-    head = ("experiment", "series", "quantity", "max difference", "tolerance", "verdict")
+    head = ("experiment", "series", "quantity", "max difference", "tolerance", "verdict", "where")
     body = [(r.experiment, r.series, r.quantity,
              "" if np.isnan(r.max_difference) else f"{r.max_difference:.3g}",
-             r.tolerance, r.verdict) for r in _shown_rows(review.rows, all_rows)]
+             r.tolerance, r.verdict, r.where) for r in _shown_rows(review.rows, all_rows)]
     widths = [max([len(h)] + [len(row[i]) for row in body]) for i, h in enumerate(head)]
     fmt = "  ".join(f"{{:<{w}}}" for w in widths)
-    lines = [f"A = {review.a}", f"B = {review.b}", "", fmt.format(*head),
-             fmt.format(*("-" * w for w in widths))]
+    lines = [f"A = {review.a}", f"B = {review.b}",
+             f"errors: |a - b| / max(|a|, |b|, {ZERO_FRACTION:g} x the series' largest |value|) "
+             "at the coordinates both have, within rtol (and atol); orders: |a - b| within atol, "
+             "where both fit the same levels; where: the coordinates of the largest difference",
+             "", fmt.format(*head), fmt.format(*("-" * w for w in widths))]
     lines += [fmt.format(*row).rstrip() for row in body]
     for side, files in (("A", review.only_a), ("B", review.only_b)):
         if files:
@@ -465,7 +676,21 @@ def main(argv=None) -> int:
                         help=f"absolute tolerance on fitted orders (default {ATOL_ORDER:g})")
     parser.add_argument("--all", action="store_true",
                         help="list every series, also those not compared")
+    parser.add_argument("--exact", action="store_true",
+                        help="two runs of the same code and config: every variable and attribute of "
+                             "every netCDF file (timing variables: shape and NaN pattern only)")
+    parser.add_argument("--rtol", type=float, default=0.0,
+                        help="with --exact: relative tolerance on values (default: exact)")
+    parser.add_argument("--json", type=Path, help="with --exact: also write the verdict and counts here")
     args = parser.parse_args(argv)
+    if args.exact:
+        for root in (args.a, args.b):
+            if not root.is_dir():
+                parser.error(f"results directory {root} does not exist")
+        rc, counts = compare_runs(args.a, args.b, args.rtol)
+        if args.json:
+            args.json.write_text(json.dumps(counts, indent=1) + "\n")
+        return rc
     try:
         review = compare_results(args.a, args.b, args.experiments, rtol_error=args.rtol_error,
                                  atol_error=args.atol_error, atol_order=args.atol_order)
