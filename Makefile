@@ -41,7 +41,8 @@ test: $(STAMP)  ## the test suite (fast tier and the quick DAG end to end)
 test-slow: $(STAMP)  ## the slow tier of the test suite
 	$(BIN)/python -m pytest -m slow
 
-# Opt-in, not in .ci/run: needs root on Debian 12 and ~20 min (whole quick config); workflow/notes/slurm.md
+# Opt-in, not in .ci/run: needs root on Debian 12 and ~20 min (whole quick config); any checkout path
+# (sockets and state go to a private tmpfs at SLURM_TEST_STATE, default /run/nlsph-test-slurm); workflow/notes/slurm.md
 test-slurm: $(STAMP)  ## a one-node SLURM cluster here runs the quick config via profiles/slurm; must equal a local run
 	bash workflow/slurm/test_slurm.sh
 

@@ -16,9 +16,22 @@
 #  4. stops every daemon it started (trap on EXIT; the PID namespace then takes down
 #     anything left), so nothing keeps running and nothing under /etc changes.
 #
+# Where things are: configs, daemon logs and the run's logs in SLURM_TEST_DIR (kept
+# after the run); sockets and state (munge's socket, key and seed, pid files, slurmctld's
+# state and slurmd's spool, MariaDB's data) on a tmpfs mounted at SLURM_TEST_STATE in
+# the private mount namespace (gone when the run ends). munged refuses a socket whose
+# directory's path is not searchable by every user ("Socket is inaccessible: execute
+# permissions for all required"): a checkout under /root (0700) is such a path, so the
+# sockets cannot live in the checkout. Before installing anything, the script checks
+# that every directory above SLURM_TEST_STATE is searchable by all and not writable by
+# others (unless sticky, as /tmp), and says what to set if not.
+# `bash workflow/slurm/test_slurm.sh --check-paths` does only that check.
+#
 # Needs root (daemons, apt). Environment knobs:
 #   SLURM_TEST_TARGETS  snakemake targets      (default: all, the whole quick config)
-#   SLURM_TEST_DIR      state, logs, sockets   (default: build/slurm-cluster)
+#   SLURM_TEST_DIR      configs and logs       (default: build/slurm-cluster)
+#   SLURM_TEST_STATE    sockets and state      (default: /run/nlsph-test-slurm, or
+#                                               /tmp/nlsph-test-slurm without /run)
 #   SLURM_TEST_RTOL     comparison tolerance   (default: 0, exact)
 #   SLURM_TEST_ARGS     extra snakemake arguments for the SLURM run, e.g.
 #                       "--slurm-status-command squeue" to try the fallback
@@ -28,6 +41,8 @@ REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 HERE=$REPO/workflow/slurm
 VENV=$REPO/.venv
 RUN=${SLURM_TEST_DIR:-$REPO/build/slurm-cluster}
+if [[ -d /run && -w /run ]]; then STATE_DEFAULT=/run/nlsph-test-slurm; else STATE_DEFAULT=/tmp/nlsph-test-slurm; fi
+STATE=${SLURM_TEST_STATE:-$STATE_DEFAULT}
 TARGETS=${SLURM_TEST_TARGETS:-all}
 RTOL=${SLURM_TEST_RTOL:-0}
 EXTRA_ARGS=${SLURM_TEST_ARGS:-}
@@ -40,10 +55,45 @@ PKGS=(slurm-wlm slurmdbd munge mariadb-server)
 say() { printf '\n== test-slurm %s: %s\n' "$(date -u +%H:%M:%S)" "$*"; }
 die() { printf '\ntest-slurm FAILED: %s\n' "$*" >&2; exit 1; }
 
+# The directories above STATE as munged checks them: each searchable by all (o+x) and
+# not writable by group or others unless sticky. Prints the first that is not, and why.
+state_path_problem() {
+    local dir=$1 mode
+    [[ $dir == /* ]] || { echo "$dir: not an absolute path"; return 0; }
+    dir=$(dirname "$dir")
+    while :; do
+        if [[ -e $dir ]]; then
+            mode=$(stat -L -c %a "$dir")
+            if ((!(8#$mode & 1))); then
+                echo "$dir (mode $mode) is not searchable by all users: munged refuses a socket below it"
+                return 0
+            fi
+            if ((8#$mode & 8#022)) && ((!(8#$mode & 8#1000))); then
+                echo "$dir (mode $mode) is writable by others without the sticky bit: munged calls that insecure"
+                return 0
+            fi
+        fi
+        [[ $dir == / ]] && return 1
+        dir=$(dirname "$dir")
+    done
+}
+check_state_path() {
+    local why
+    if why=$(state_path_problem "$STATE"); then
+        die "sockets and state cannot go to $STATE: $why. Set SLURM_TEST_STATE to a path below directories every user can search, e.g. SLURM_TEST_STATE=/tmp/nlsph-test-slurm (nothing was installed)"
+    fi
+}
+if [[ "${1:-}" == --check-paths ]]; then
+    check_state_path
+    echo "test-slurm paths: sockets and state on a private tmpfs at $STATE; configs and logs in $RUN"
+    exit 0
+fi
+
 # ---------------------------------------------------------------- 1. install (host)
 if [[ "${1:-}" != --inside ]]; then
     [[ $(id -u) == 0 ]] || die "needs root (installs packages and starts daemons)"
     [[ -x $VENV/bin/python ]] || die "no $VENV; run 'make env' first"
+    check_state_path                          # before anything is installed
     missing=()
     for p in "${PKGS[@]}"; do
         dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
@@ -102,7 +152,7 @@ stop_all() {
         echo "   stopped $name (pid $pid)"
     done
     umount /etc/slurm 2>/dev/null
-    rm -rf "$RUN/mysql"     # ~180 MB of accounting tables; configs and logs stay
+    umount "$STATE" 2>/dev/null && rmdir "$STATE" 2>/dev/null   # sockets, state, ~180 MB of accounting tables
     if ((rc)); then
         echo "   daemon logs: $RUN/log/"
         printf '\ntest-slurm FAILED (exit %s) after %ss\n' "$rc" $(($(date +%s) - T0)) >&2
@@ -126,13 +176,17 @@ ip link set lo up
 # fails when the only IPv4 address is 127.0.0.1. One private address on lo satisfies it;
 # it exists only inside this namespace, so nothing outside can reach the daemons.
 ip addr add 10.254.0.1/32 dev lo
-rm -rf "$RUN" && mkdir -p "$RUN"/{etc,munge,msock,mysql,spool/ctld,spool/d,log,run}
-chmod 700 "$RUN/munge" && chmod 755 "$RUN/msock"
+rm -rf "$RUN" && mkdir -p "$RUN"/{etc,log}
+# sockets and state: a tmpfs private to this mount namespace, at a path munged accepts
+mkdir -p -m 755 "$STATE"
+mount -t tmpfs -o mode=0755,size=2g nlsph-test-slurm "$STATE" || die "cannot mount a tmpfs at $STATE"
+mkdir -p "$STATE"/{munge,msock,mysql,spool/ctld,spool/d,run}
+chmod 700 "$STATE/munge" && chmod 755 "$STATE/msock"
 HOST=$(hostname -s)
 DBD_PORT=6819 MYSQL_PORT=3306
 DB_PASS=$(od -An -N12 -tx1 /dev/urandom | tr -d ' \n')
 fill() {
-    sed -e "s#@RUN@/munge/munge.socket#$RUN/msock/munge.socket#g; s#@RUN@#$RUN#g" \
+    sed -e "s#@STATE@/munge/munge.socket#$STATE/msock/munge.socket#g; s#@STATE@#$STATE#g; s#@RUN@#$RUN#g" \
         -e "s#@HOST@#$HOST#g; s#@CPUS@#$CPUS#g; s#@MEM_MB@#$MEM_MB#g; s#@PARTITION@#$PARTITION#g" \
         -e "s#@CTLD_PORT@#6817#g; s#@SLURMD_PORT@#6818#g; s#@DBD_PORT@#$DBD_PORT#g" \
         -e "s#@MYSQL_PORT@#$MYSQL_PORT#g; s#@DB_PASS@#$DB_PASS#g" "$1"
@@ -143,23 +197,23 @@ chmod 600 "$RUN/etc/slurmdbd.conf"       # slurmdbd refuses a readable password 
 mount --bind "$RUN/etc" /etc/slurm        # private to this mount namespace
 
 say "munged"
-mungekey --create --keyfile="$RUN/munge/munge.key"
-munged --socket="$RUN/msock/munge.socket" --key-file="$RUN/munge/munge.key" \
-    --pid-file="$RUN/run/munged.pid" --log-file="$RUN/log/munged.log" --seed-file="$RUN/munge/munged.seed"
-STARTED+=("munged:$RUN/run/munged.pid")
-munge -S "$RUN/msock/munge.socket" -n | unmunge -S "$RUN/msock/munge.socket" >/dev/null \
+mungekey --create --keyfile="$STATE/munge/munge.key"
+munged --socket="$STATE/msock/munge.socket" --key-file="$STATE/munge/munge.key" \
+    --pid-file="$STATE/run/munged.pid" --log-file="$RUN/log/munged.log" --seed-file="$STATE/munge/munged.seed"
+STARTED+=("munged:$STATE/run/munged.pid")
+munge -S "$STATE/msock/munge.socket" -n | unmunge -S "$STATE/msock/munge.socket" >/dev/null \
     || die "munge credential round trip failed"
 
-say "MariaDB (private data directory $RUN/mysql, 127.0.0.1:$MYSQL_PORT)"
-mariadb-install-db --no-defaults --user=root --datadir="$RUN/mysql" --skip-test-db \
+say "MariaDB (private data directory $STATE/mysql, 127.0.0.1:$MYSQL_PORT)"
+mariadb-install-db --no-defaults --user=root --datadir="$STATE/mysql" --skip-test-db \
     --auth-root-authentication-method=socket >"$RUN/log/mariadb-install.log" 2>&1 \
     || die "mariadb-install-db (see $RUN/log/mariadb-install.log)"
-mariadbd --no-defaults --user=root --datadir="$RUN/mysql" --bind-address=127.0.0.1 \
-    --port=$MYSQL_PORT --socket="$RUN/run/mysqld.sock" --pid-file="$RUN/run/mysqld.pid" \
+mariadbd --no-defaults --user=root --datadir="$STATE/mysql" --bind-address=127.0.0.1 \
+    --port=$MYSQL_PORT --socket="$STATE/run/mysqld.sock" --pid-file="$STATE/run/mysqld.pid" \
     --log-error="$RUN/log/mariadb.log" --skip-name-resolve \
     --innodb-buffer-pool-size=128M --innodb-lock-wait-timeout=900 </dev/null >/dev/null 2>&1 &
-STARTED+=("mariadbd:$RUN/run/mysqld.pid")
-SQL=(mariadb --no-defaults --socket="$RUN/run/mysqld.sock" -u root)
+STARTED+=("mariadbd:$STATE/run/mysqld.pid")
+SQL=(mariadb --no-defaults --socket="$STATE/run/mysqld.sock" -u root)
 wait_for 60 "MariaDB" "${SQL[@]}" -e 'SELECT 1'
 "${SQL[@]}" -e "CREATE DATABASE slurm_acct_db;
     CREATE USER 'slurm'@'127.0.0.1' IDENTIFIED BY '$DB_PASS';
@@ -167,7 +221,7 @@ wait_for 60 "MariaDB" "${SQL[@]}" -e 'SELECT 1'
 
 say "slurmdbd"
 slurmdbd
-STARTED+=("slurmdbd:$RUN/run/slurmdbd.pid")
+STARTED+=("slurmdbd:$STATE/run/slurmdbd.pid")
 wait_for 60 "slurmdbd" sacctmgr -n list cluster
 sacctmgr -i add cluster nlsph >/dev/null
 sacctmgr -i add account nlsph Description="nlsph replication" Organization=nlsph >/dev/null
@@ -176,10 +230,10 @@ sacctmgr -i modify user root set DefaultAccount=nlsph >/dev/null
 
 say "slurmctld and slurmd (node $HOST: $CPUS CPUs, ${MEM_MB} MB, partition $PARTITION)"
 slurmctld
-STARTED+=("slurmctld:$RUN/run/slurmctld.pid")
+STARTED+=("slurmctld:$STATE/run/slurmctld.pid")
 wait_for 60 "slurmctld" scontrol ping
 slurmd
-STARTED+=("slurmd:$RUN/run/slurmd.pid")
+STARTED+=("slurmd:$STATE/run/slurmd.pid")
 wait_for 60 "node $HOST idle in sinfo" bash -c "[[ \$(sinfo -h -n $HOST -o %t) == idle ]]"
 sinfo
 [[ $(timeout 60 srun -N1 -n1 hostname) == "$HOST" ]] || die "srun hostname did not answer $HOST"
