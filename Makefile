@@ -9,8 +9,9 @@ CONFIG ?= config/config.yaml
 
 .PHONY: help env lock figures quick test test-slow lint benchmark review report readme clean test-slurm
 
+# times in braces are those of `make benchmark` (results/benchmarks/wall_time.csv, 2 cores)
 help:  ## this list
-	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 16
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | $(PYTHON) workflow/scripts/help_times.py | expand -t 16
 
 env: $(STAMP)  ## create .venv from requirements.lock (every package at its locked version and hash)
 
@@ -29,10 +30,10 @@ lock: $(STAMP)  ## re-resolve requirements.lock, requirements-slurm.lock and wor
 	    build/lock-tools/bin/python -m pip install --quiet uv==$(UV_VERSION); }
 	$(BIN)/python workflow/scripts/lock.py --uv build/lock-tools/bin/uv
 
-figures: $(STAMP)  ## bring results/ and figures/ up to date for CONFIG (default: the paper sizes)
+figures: $(STAMP)  ## bring results/ and figures/ up to date for CONFIG (default: the paper sizes; the whole DAG on 2 cores: {all-warm}, {all-cold} with an empty numba cache)
 	$(BIN)/snakemake -j$(CORES) --configfile $(CONFIG)
 
-quick: $(STAMP)  ## the quick config into build/quick (seconds; what the tests run)
+quick: $(STAMP)  ## the quick config into build/quick ({quick-warm}, {quick-cold} with an empty numba cache; what the tests run)
 	$(BIN)/snakemake -j$(CORES) --configfile config/quick.yaml --directory build/quick
 
 test: $(STAMP)  ## the test suite (fast tier and the quick DAG end to end)
