@@ -133,3 +133,38 @@ def test_the_archive_was_computed_with_the_versions_of_the_lock():
         if diff:
             bad[str(f.relative_to(REPO))] = diff
     assert bad == {}
+
+
+STUB_CONDA = """#!/bin/sh
+# a stand-in for conda answering the checks of Snakemake's dry run; it installs nothing
+case "$*" in
+  "info --json") echo '{"conda_prefix": "%(prefix)s", "platform": "linux-64"}';;
+  "--version") echo "conda 25.1.1";;
+  "config --get channel_priority --json") echo '{"get": {"channel_priority": "strict"}}';;
+  *) echo "stub conda: $*" >&2; exit 1;;
+esac
+"""
+
+
+def test_conda_deployment_runs_every_job_in_the_locked_environment(tmp_path):
+    """`--software-deployment-method conda` (dry run; conda is not installed here, a stub
+    answers Snakemake's checks): the job is planned in workflow/envs/nlsph.yaml and runs
+    that environment's `python`, not this interpreter and not the job server."""
+    from conftest import snakemake
+
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    (bin_dir / "conda").write_text(STUB_CONDA % {"prefix": tmp_path})
+    (bin_dir / "conda").chmod(0o755)
+    env_path = os.environ["PATH"]
+    os.environ["PATH"] = f"{bin_dir}:{env_path}"
+    try:
+        out = snakemake("-n", "-p", "--software-deployment-method", "conda", "--configfile",
+                        REPO / "config" / "quick.yaml", "--directory", tmp_path / "run",
+                        "results/ch3/stokes_steady.nc").stdout
+    finally:
+        os.environ["PATH"] = env_path
+    assert f"Conda environment {REPO / 'workflow' / 'envs' / 'nlsph.yaml'} will be created" in out
+    command = next(line for line in out.splitlines() if "-m nlsph.pipeline.jobs" in line)
+    assert " NLSPH_JOBSERVER=0 python -m nlsph.pipeline.jobs " in command
+    assert sys.executable not in command
