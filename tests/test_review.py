@@ -239,7 +239,7 @@ def test_a_profile_is_compared_where_both_runs_computed_it_relative_to_its_scale
     quick = _profile_run(tmp_path / "B", [0.2, 0.1], 7.0e-12)
     assert review.main([str(archive), str(quick)]) == 0
     out = capsys.readouterr().out
-    assert "AGREE" in out and "0.0001 x the series' largest |value|" in out
+    assert "AGREE" in out and f"{review.ZERO_FRACTION:g} x the series' largest |value|" in out
     bad = _profile_run(tmp_path / "C", [0.2, 0.1, 0.05, 0.025], 2.6e-12, scale_at=0.1)
     assert review.main([str(bad), str(quick)]) == 1
     out = capsys.readouterr().out

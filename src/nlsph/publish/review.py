@@ -36,12 +36,15 @@ disagreement).
 Default tolerances
 ------------------
 Each entry is compared relative to its own size, and entries near zero relative to the
-series' scale: an entry smaller than ``ZERO_FRACTION = 1e-4`` of the series' largest
-value is held to ``rtol * 1e-4 * S`` absolutely.  Such entries are rounding residues of
-exact zeros (the error profile of dirichlet_1d at x = 0: 2.6e-12 in one run, 7.0e-12 in
-the other, where the profile's largest value is 0.12); their relative difference is
-noise, and a change of the numerics shows in the rest of the series.  An error five
-percent off is caught down to ``2e-9 S``.
+series' scale: an entry smaller than ``ZERO_FRACTION = 1e-3`` of the series' largest
+value ``S`` is held to ``rtol * 1e-3 * S`` absolutely.  Such entries are rounding
+residues of exact zeros or of values far below the series' scale: the error profile of
+dirichlet_1d at x = 0 was 2.6e-12 in one run and 7.0e-12 in another, and, for the
+ill-conditioned Morris method, 9.2e-11 against 7.7e-11 (a quick run against the archive),
+where the profile's largest value is 0.12; their relative difference is noise (up to
+0.67 there), and a change of the numerics shows in the rest of the series.  That quick
+run against the archive needs ``ZERO_FRACTION >= 1.3e-4``; 1e-3 leaves a factor 8.  An
+entry five percent off is still caught down to ``2e-8 S``.
 
 ``rtol_error = 1e-6`` (with ``atol_error = 1e-13``): the same code and config must
 reproduce an error to the accuracy of its solver, not necessarily to the last bit.
@@ -106,7 +109,7 @@ RTOL_ERROR = 1e-6
 ATOL_ERROR = 1e-13
 ATOL_ORDER = 1e-4
 #: entries below this fraction of their series' largest |value| are compared absolutely
-ZERO_FRACTION = 1e-4
+ZERO_FRACTION = 1e-3
 
 #: Columns of a rate table that are per level or per fit, never part of a series key.
 RATE_COLUMNS = ("level", "x_name", "x", "error", "observed_order", "lsq_order",
