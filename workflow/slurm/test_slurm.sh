@@ -294,7 +294,8 @@ SACCT=(sacct -X --clusters all --name "$RUNID" --starttime now-1days)
 "${SACCT[@]}" --format=JobID,Comment%58,Account,Partition,AllocCPUS,ReqMem,Timelimit,State,ExitCode,Elapsed \
     >"$RUN/log/sacct.txt"
 head -2 "$RUN/log/sacct.txt"
-grep -E 'rule_(dirichlet_2d_level|dirichlet_particles_2d_level|work_precision|manifest|summary)' "$RUN/log/sacct.txt" \
+# (a few targets may have none of these rules: grep's "no match" must not end the run)
+{ grep -E 'rule_(dirichlet_2d_level|dirichlet_particles_2d_level|work_precision|manifest|summary)' "$RUN/log/sacct.txt" || true; } \
     | sort -k10,10 -r | awk 'NR <= 8'    # not head: with pipefail, sort would die of SIGPIPE
 echo "   ... (all $(($(wc -l <"$RUN/log/sacct.txt") - 2)) rows: $RUN/log/sacct.txt)"
 "${SACCT[@]}" -n -P --format=State | sort | uniq -c | sed 's/^/   state: /'
