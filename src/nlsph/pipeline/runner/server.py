@@ -33,7 +33,7 @@ What keeps this equivalent to a fresh process:
   a served numba result equal a fresh process'.
 * Any failure to reach the server makes the client run the job itself.
 
-Measured by the job's stamp (``timing``): ``startup_s`` then covers the client's
+Measured by the job's timing file (``timing``, results/benchmarks/): ``startup_s`` then covers the client's
 start-up plus the fork; ``cpu_s`` and ``max_rss_mb`` are the child's.  Snakemake's
 ``benchmark:`` files keep the job's wall time (``s``), but their CPU and memory
 columns see only the thin client: read the stamps for those.
