@@ -7,23 +7,33 @@ CORES  ?= 2
 # the whole configuration of a run: `make figures CONFIG=my.yaml` (no fallback to config.yaml)
 CONFIG ?= config/config.yaml
 
-.PHONY: help env figures quick test test-slow lint benchmark review report report-screenshot readme clean test-slurm
+.PHONY: help env lock figures quick test test-slow lint benchmark review report report-screenshot readme clean test-slurm
 
+# times in braces are those of `make benchmark` (results/benchmarks/wall_time.csv, 2 cores)
 help:  ## this list
-	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 16
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | $(PYTHON) workflow/scripts/help_times.py | expand -t 16
 
-env: $(STAMP)  ## create .venv from pyproject.toml (pinned versions)
+env: $(STAMP)  ## create .venv from requirements.lock (every package at its locked version and hash)
 
-$(STAMP): pyproject.toml
+# every package from the lock, hash-checked; then the project itself, whose dependencies
+# the lock already holds
+$(STAMP): requirements.lock pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	$(BIN)/python -m pip install --quiet --require-hashes --no-deps -r requirements.lock
+	$(BIN)/python -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
 
-figures: $(STAMP)  ## bring results/ and figures/ up to date for CONFIG (default: the paper sizes)
+# uv, in a venv of its own (build/lock-tools), resolves the lock; nothing in .venv changes
+UV_VERSION := 0.13.8
+lock: $(STAMP)  ## re-resolve requirements.lock, requirements-slurm.lock and workflow/envs/nlsph.yaml (newest versions pyproject.toml and requirements.in allow)
+	test -x build/lock-tools/bin/uv || { $(PYTHON) -m venv build/lock-tools && \
+	    build/lock-tools/bin/python -m pip install --quiet uv==$(UV_VERSION); }
+	$(BIN)/python workflow/scripts/lock.py --uv build/lock-tools/bin/uv
+
+figures: $(STAMP)  ## bring results/ and figures/ up to date for CONFIG (default: the paper sizes; the whole DAG on 2 cores: {all-warm}, {all-cold} with an empty numba cache)
 	$(BIN)/snakemake -j$(CORES) --configfile $(CONFIG)
 
-quick: $(STAMP)  ## the quick config into build/quick (seconds; what the tests run)
+quick: $(STAMP)  ## the quick config into build/quick ({quick-warm}, {quick-cold} with an empty numba cache; what the tests run)
 	$(BIN)/snakemake -j$(CORES) --configfile config/quick.yaml --directory build/quick
 
 test: $(STAMP)  ## the test suite (fast tier and the quick DAG end to end)
@@ -32,7 +42,8 @@ test: $(STAMP)  ## the test suite (fast tier and the quick DAG end to end)
 test-slow: $(STAMP)  ## the slow tier of the test suite
 	$(BIN)/python -m pytest -m slow
 
-# Opt-in, not in .ci/run: needs root on Debian 12 and ~20 min (whole quick config); docs/cluster.md
+# Opt-in, not in .ci/run: needs root on Debian 12 and ~20 min (whole quick config); any checkout path
+# (sockets and state go to a private tmpfs at SLURM_TEST_STATE, default /run/nlsph-test-slurm); docs/cluster.md
 test-slurm: $(STAMP)  ## a one-node SLURM cluster here runs the quick config via profiles/slurm; must equal a local run
 	bash workflow/slurm/test_slurm.sh
 

@@ -24,8 +24,7 @@ __all__ = ["COLUMNS", "PROVENANCE", "manifest_rows", "write_manifest", "stale",
 COLUMNS = ("path", "experiment", "git_commit", "code_hash", "sha256", "git_dirty", "status")
 #: Provenance attributes every result file carries (:func:`nlsph.pipeline.io.provenance`).
 PROVENANCE = ("experiment", "thesis", "thesis_reproduces", "git_commit", "git_dirty",
-              "config_json", "package_versions", "wall_time_s", "created", "host_cpus",
-              "host_cpu")
+              "config_json", "package_versions", "host_cpus", "host_cpu")
 
 
 def manifest_rows(results) -> list[dict[str, str]]:
