@@ -36,7 +36,7 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [320, 640, 1280, 2560]
     c_dt: 0.125
-  # --- stress tests (issue 12): blow-ups are results, never pipeline failures
+  # --- stress tests: blow-ups are results, never pipeline failures
   stress_cfl:            # dt/dt_bound 0.5, 1, 2, ... then bisection; step-matrix thresholds
     models: ["I", "II"]
     horizons: [fixed, "4h", sqrt_h, h2]
@@ -98,7 +98,7 @@ ch4_1d:
     kernels: [constant, linear]
     n_xi: 300
     n_bulk: 2001
-  # --- stress test (issue 12)
+  # --- stress test
   stress_boundary:       # end nodes at eps h from the boundary
     methods: [proposed, constant, morris, morris_capped]
     kernel: constant
@@ -115,7 +115,7 @@ ch4_1d:
     kernels: [constant]
     m: 16
     repeats: 3
-  dirichlet_particles_1d:    # issue 13: the closures as particle schemes (uniform, perturbed)
+  dirichlet_particles_1d:    # beyond the thesis: the closures as particle schemes (uniform, perturbed)
     kernel: linear
     methods: [proposed, proposed_volfrac, constant, morris, morris_capped]
     layouts: [uniform, perturbed_0.1, perturbed_0.3]
@@ -185,7 +185,7 @@ ch3:
     path_delta0: 0.4
     path_N0: 8
     path_levels: 5
-  # --- stress test (issue 12)
+  # --- stress test
   stress_coercivity:     # full-disk (3.1) against half-disk (3.2) gradient, Stokes and Navier
     kernels: [constant, linear, "frac1.5"]
     N: [16, 32, 64, 128]
@@ -224,7 +224,7 @@ ch4_2d:
     repeats: 3
     baseline_max_unknowns: 10000   # SuperLU grows like n^2.6: delta = 0.4 only
     baseline_repeats: 1            # one SuperLU solve there takes seconds, the FFT solve a fraction of one
-  dirichlet_particles_2d:    # issue 13: particle schemes around the hole (lattice, perturbed)
+  dirichlet_particles_2d:    # beyond the thesis: particle schemes around the hole (lattice, perturbed)
     kernel: linear
     methods: [proposed, proposed_volfrac, constant, morris, morris_capped, morris_radial]
     layouts: [uniform, perturbed_0.1, perturbed_0.3]

@@ -35,7 +35,7 @@ ch2:
     paths: ["4h", "sqrt_h", "h2"]
     N: [160, 320, 640]
     c_dt: 0.125
-  # --- stress tests (issue 12), reduced
+  # --- stress tests, reduced
   stress_cfl:
     models: ["I", "II"]
     horizons: [fixed, h2]
@@ -97,7 +97,7 @@ ch4_1d:
     kernels: [constant, linear]
     n_xi: 60
     n_bulk: 201
-  # --- stress test (issue 12), reduced
+  # --- stress test, reduced
   stress_boundary:
     methods: [proposed, morris, morris_capped]
     kernel: constant
@@ -182,7 +182,7 @@ ch3:
     path_delta0: 0.4
     path_N0: 8
     path_levels: 3
-  # --- stress test (issue 12), reduced
+  # --- stress test, reduced
   stress_coercivity:
     kernels: [constant]
     N: [16, 32]

@@ -247,3 +247,14 @@ def test_stress_boundary_figure_with_and_without_2d_row():
     colour = {ln.get_label(): ln.get_color() for ax in fig.axes for ln in ax.get_lines() if not ln.get_label().startswith("_")}
     assert colour["morris"] == fig.axes[0].get_lines()[1].get_color() == fig.axes[3].get_lines()[1].get_color()
     plt.close("all")
+
+
+def test_verdict_stalled_series_fails_whatever_the_fit():
+    """Radial Morris, 0.1-perturbed, delta/h = 2 (observed orders 1.80, 0.44, 0.06): the errors stop
+    falling; with expected order 1 the fit 0.73 would sit in [0.7, 1.3], the stall check fails it."""
+    e = [1.0]
+    for p in (1.80, 0.44, 0.06):
+        e.append(e[-1] / 2 ** p)
+    x = 2.0 ** -np.arange(len(e))
+    ok, why = verdict(x, e, 1.0, (0.5, 1.3))
+    assert not ok and why.startswith("errors stall: last observed order 0.06")

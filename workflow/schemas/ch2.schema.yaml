@@ -22,7 +22,7 @@ properties:
       T: {type: number, exclusiveMinimum: 0}
       repeats: {type: integer, minimum: 3, description: "timed repetitions (median and spread)"}
       baseline_N_max: {type: integer, minimum: 0, description: "NumPy baseline on the levels N <= this"}
-  # --- stress experiments (issue 12)
+  # --- stress experiments
   stress_cfl:
     type: object
     additionalProperties: false

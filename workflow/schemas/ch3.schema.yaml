@@ -139,7 +139,7 @@ properties:
       path_delta0: {type: number, exclusiveMinimum: 0}
       path_N0: {type: integer, minimum: 4, multipleOf: 2}
       path_levels: {type: integer, minimum: 2}
-  # --- stress experiment (issue 12)
+  # --- stress experiment
   stress_coercivity:
     type: object
     additionalProperties: false

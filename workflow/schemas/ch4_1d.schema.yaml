@@ -1,6 +1,6 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
-  Chapter 4 in 1D (thesis sections 4.1-4.2, issue 4); one block per experiment rule.
+  Chapter 4 in 1D (thesis sections 4.1-4.2); one block per experiment rule.
   The experiments' check() adds: 0 < delta < 1/2, m/delta an integer, nested m levels.
 type: object
 propertyNames:
@@ -75,7 +75,7 @@ properties:
       n_xi: {type: integer, minimum: 10, default: 300, description: "profile points on xi = x/delta in (0, 3]"}
       n_bulk: {type: integer, minimum: 10, default: 2001}
       beta_max: {$ref: "#/$defs/beta_max"}
-  # --- stress experiment (issue 12)
+  # --- stress experiment
   stress_boundary:
     type: object
     additionalProperties: false

@@ -23,7 +23,7 @@ Writes results/benchmarks/wall_time.csv: run, config, targets, numba cache, medi
 time and its range, the sum of the jobs' own times from their stamps (start-up to output
 written), their CPU seconds and their JIT phases (medians), the number of jobs, the
 repeats, the cores and the CPU (:func:`nlsph.pipeline.io.cpu_model`; rows measured on different
-processors do not compare), the target the issue set (whole DAG <= 90 s, quick <= 30 s)
+processors do not compare), the project's targets (whole DAG <= 90 s, quick <= 30 s)
 and the commit. The README's "pipeline
 wall time" block is generated from it. The chapters' per-job ``benchmark:`` files stay
 in the run directories (from the last round).
@@ -45,7 +45,7 @@ REPO = Path(__file__).resolve().parents[2]
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 WORK = REPO / "build" / "benchmark"
 FULL, QUICK = REPO / "config" / "config.yaml", REPO / "config" / "quick.yaml"
-TARGET_S = {"all": 90.0, "quick": 30.0}        # issue 9: whole DAG <= 90 s, quick config <= 30 s
+TARGET_S = {"all": 90.0, "quick": 30.0}        # the project's targets: whole DAG <= 90 s, quick config <= 30 s
 CHAPTERS = ("ch2", "ch3", "ch4_1d", "ch4_2d")
 # run -> (config, targets, directory, fresh directory?); the numba cache column is what the
 # directory held when the run started (a "-warm" run on a new directory starts empty)

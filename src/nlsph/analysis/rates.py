@@ -47,7 +47,9 @@ def verdict(x, err, expected: float, window: tuple[float, float], status=None) -
     A series passes only when every level is a valid run (``status`` "ok" or absent),
     every error is finite and positive, the least-squares order lies in ``window``,
     the error decreases from each level to the next when the claim says it must
-    (``expected > 0``), and the successive observed orders do not scatter beyond the
+    (``expected > 0``), the last observed order is at least half the expected order
+    (the stall check: observed orders 1.80, 0.44, 0.06 fail even where the fit lands in
+    the window), and the successive observed orders do not scatter beyond the
     window's width (:func:`scatter`).  A pre-asymptotic series that approaches its
     order monotonically (1.75, 1.41, 1.15, 1.04, 1.01) passes; errors 0.23, 0.82, 0.06
     (orders -1.8, 3.7) fail however the least-squares fit lands."""
@@ -69,7 +71,11 @@ def verdict(x, err, expected: float, window: tuple[float, float], status=None) -
         up = np.flatnonzero(err[1:] >= err[:-1])
         if up.size:
             return False, f"error not decreasing from level {int(up[0])} to {int(up[0]) + 1}"
-    z = scatter(observed_orders(x, err))
+    orders = observed_orders(x, err)
+    if expected > 0 and orders.size and orders[-1] < expected / 2:
+        return False, (f"errors stall: last observed order {orders[-1]:.3g} < {expected / 2:g} "
+                       "(half the expected order)")
+    z = scatter(orders)
     if z > hi - lo:
         return False, f"observed orders scatter by {z:.3g} > window width {hi - lo:.3g}"
     if not lo <= fit <= hi:

@@ -1,4 +1,4 @@
-"""Figures of the stress experiments (issue 12), one function per experiment; no numerics here."""
+"""Figures of the stress experiments, one function per experiment; no numerics here."""
 
 from __future__ import annotations
 

@@ -14,7 +14,7 @@ def median_time(fn: Callable[[], Any], repeats: int = 3) -> tuple[float, float, 
     fn : callable
         Called with no arguments; what it returns is passed through (from the last call).
     repeats : int
-        Number of timed calls (at least 1; the issue asks for 3 or more).
+        Number of timed calls (at least 1; 3 or more for a median).
 
     Returns
     -------

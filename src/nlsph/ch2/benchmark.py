@@ -17,7 +17,7 @@ def benchmark_table(paths, out_csv) -> pd.DataFrame:
     rows = []
     for p in paths:
         ds = open_result(p)
-        if "interactions" not in ds:          # stress results (issue 12) carry no timing per run
+        if "interactions" not in ds:          # stress results carry no timing per run
             continue
         name = ds.attrs["experiment"]
         df = ds[["run_time", "interactions", "ns_per_interaction"]].to_dataframe().reset_index()

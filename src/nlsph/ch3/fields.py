@@ -47,7 +47,7 @@ def l2sq(u_hat) -> float:
 
 
 def fixed_force(N: int) -> np.ndarray:
-    """The fixed case of the issue: f = (sin(x1 + 2 x2), cos(3 x1 - x2)), coefficients (N, N, 2)."""
+    """The fixed field: f = (sin(x1 + 2 x2), cos(3 x1 - x2)), coefficients (N, N, 2)."""
     x1, x2 = grid(N)
     return clean(vector_coefficients([np.sin(x1 + 2 * x2), np.cos(3 * x1 - x2)]))
 

@@ -37,10 +37,10 @@ CHAPTERS = [Chapter(
         _exp("spectral_modes", "Fourier discretisation: error against N and the joint path", (
             Figure("fig3_spectral", F + "fig3_spectral",
                    "Fourier discretisation: error against N at fixed delta and on the joint path."),)),
-        # --- stress test (issue 12)
+        # --- stress test
         Experiment("stress_coercivity",
                    tables=(Table("stress_coercivity", "nlsph.analysis.stability:table",
-                                 "stress_coercivity: verdicts (issue 12 stress test)"),),
+                                 "stress_coercivity: verdicts of the stress test (beyond the thesis)"),),
                    figures=(Figure("fig_stress_coercivity", "nlsph.analysis.stress_figures:stress_coercivity",
                                    "Theorem 7: min |lambda| and the Navier error against N delta, half-disk "
                                    "against full-disk gradient (constant kernel: full disk breaks)."),)),

@@ -36,12 +36,12 @@ CHAPTERS = [
                                      "Chapter 4, 1D: truncation error (Lemma 20), bulk and layer"),),
                        figures=(Figure("fig4_truncation", F1 + "fig4_truncation",
                                        "Lemma 20: truncation error in the bulk and in the boundary layer."),)),
-            # --- stress test (issue 12); also owns the combined stability table of all stress results
+            # --- stress test; also owns the combined stability table of all stress results
             Experiment("stress_boundary",
                        tables=(Table("stress_boundary", "nlsph.analysis.stability:table",
-                                     "stress_boundary: verdicts (issue 12 stress test)"),
+                                     "stress_boundary: verdicts of the stress test (beyond the thesis)"),
                                Table("stability", "nlsph.analysis.stability:stability",
-                                     "Stress tests of numerical stability (issue 12): every verdict",
+                                     "Stress tests of numerical stability (beyond the thesis): every verdict",
                                      inputs=STRESS)),
                        figures=(Figure("fig_stress_boundary", "nlsph.analysis.stress_figures:stress_boundary",
                                        "Section 4.1: condition number, ||M^-1|| and error against the end-node "
@@ -55,7 +55,7 @@ CHAPTERS = [
                                    "and time_to_error."),)),
             Experiment("dirichlet_particles_1d",
                        tables=(Table("dirichlet_particles_1d", TP + "rate_table",
-                                     "Issue 13, 1D: the chapter-4 closures as particle schemes; observed order "
+                                     "Beyond the thesis, 1D: the chapter-4 closures as particle schemes; observed order "
                                      "against delta per method, layout, delta/h (expected: continuum order)"),),
                        figures=(Figure("fig4_particles_1d", FP + "fig4_particles_1d",
                                        "Beyond Props 9-11: particle-scheme error against delta, uniform and "
@@ -87,7 +87,7 @@ CHAPTERS = [
                                    "and time_to_error."),)),
             Experiment("dirichlet_particles_2d",
                        tables=(Table("dirichlet_particles_2d", TP + "rate_table",
-                                     "Issue 13, 2D (§4.2.1 hole): particle schemes; observed order against "
+                                     "Beyond the thesis, 2D (§4.2.1 hole): particle schemes; observed order against "
                                      "delta per method, layout, delta/h (expected: continuum order)"),),
                        figures=(Figure("fig4_particles_2d", FP + "fig4_particles_2d",
                                        "Beyond §4.2.1: particle-scheme error against delta around the hole, "

@@ -258,7 +258,7 @@ def render_block(name: str, results) -> str:
         ``results-at-a-glance`` (:func:`at_a_glance` of ``summary.csv``),
         ``series-<experiment>`` (that experiment's rows of the summary),
         ``wall-times`` (wall time of every experiment, from the result files),
-        ``ch2-interactions`` (chapter 2's ns per interaction against issue 9's targets),
+        ``ch2-interactions`` (chapter 2's ns per interaction against the project's speed targets),
         or one of the other blocks that the error below lists.
     results : path
         The results directory (``summary.csv`` is built if absent).
@@ -339,7 +339,7 @@ def _pipeline_wall_time_block(results: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-#: issue 9's chapter-2 targets per path (ns per particle-neighbour interaction per step):
+#: the project's chapter-2 speed targets per path (ns per particle-neighbour interaction per step):
 #: <= 2 on the paths with many neighbours, <= 10 on delta = h^2; none on delta = 4h
 CH2_TARGET_NS = {"fixed": 2.0, "sqrt_h": 2.0, "h2": 10.0}
 _CH2_EXPERIMENTS = ("model1_fixed", "model1_ac", "model2_fixed", "model2_ac")
@@ -348,7 +348,7 @@ _CH2_PATHS = {"fixed": "fixed horizon", "4h": "δ = 4h", "sqrt_h": "δ = √h", 
 
 def _ch2_interactions_block(results: Path) -> str:
     """Cost per particle-neighbour interaction of the chapter-2 experiments at their finest
-    N (benchmarks/ch2.csv, measured inside the archived jobs), against issue 9's targets."""
+    N (benchmarks/ch2.csv, measured inside the archived jobs), against the project's speed targets."""
     path = results / "benchmarks" / "ch2.csv"
     if not path.exists():
         return "(ch2.csv not computed)\n"

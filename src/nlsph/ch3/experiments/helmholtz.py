@@ -4,7 +4,7 @@ Measured per n and delta: the reconstruction error (rounding), the nonlocal
 divergence of the rotational part (zero), the potential bound
 (||p||_S + ||q||_S)/||u|| with ||h||_S = ||G^n h|| (uniform in delta), and the
 distance of the potentials to the local Helmholtz potentials (order delta).
-Two fields: the fixed f of the issue and a random smooth field with coefficients
+Two fields: the fixed f = (sin(x1 + 2 x2), cos(3 x1 - x2)) and a random smooth field with coefficients
 decaying like exp(-|xi|/2) (seeded).
 """
 

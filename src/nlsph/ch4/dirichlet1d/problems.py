@@ -1,4 +1,4 @@
-"""Manufactured problems on Omega = (0, 1), -u'' = f (issue 4)."""
+"""Manufactured problems on Omega = (0, 1), -u'' = f (thesis chapter 4, 1D)."""
 
 from __future__ import annotations
 

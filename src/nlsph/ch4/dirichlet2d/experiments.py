@@ -27,7 +27,10 @@ PAPER_TABLE = {0.1: 2.9749e-04, 0.05: 3.7654e-05, 0.025: 4.7393e-06, 0.0125: 5.9
 EXPECTED_ORDER = {"proposed": 2.0, "morris": 1.0, "constant": 1.0,  # thesis Prop. 12 and §4.2.1
                   # §4.2.1's loss of order is claimed for Morris whatever the distance; the cap is
                   # the O(delta) ghost error that makes 1D Morris first order (dirichlet_1d)
-                  "morris_capped": 1.0, "morris_radial": 1.0}
+                  "morris_capped": 1.0,
+                  # beyond the thesis: the distance to the circle instead of the tangent line; the
+                  # project predicts the order tangent-line Morris measures here (2), not 1
+                  "morris_radial": 2.0}
 
 
 def check(name: str, cfg: dict) -> None:

@@ -97,7 +97,7 @@ def _cell_outside(region, lo1, hi1, lo2, hi2, x1, x2, n1, n2, delta):
     return above or below or beyond
 
 
-# Serial kernels (no parallel=True): every rule runs its jobs on one thread (issue 9),
+# Serial kernels (no parallel=True): every rule runs its jobs on one thread,
 # and the parallel variants took 14 s instead of 6 s to compile in a fresh clone.
 @nb.njit(cache=True)
 def base_weights(region, X, Z, h, delta, q):

@@ -1,4 +1,4 @@
-"""The 1D Dirichlet closures as particle schemes (issue 13): uniform and perturbed particles."""
+"""The 1D Dirichlet closures as particle schemes (beyond the thesis): uniform and perturbed particles."""
 
 from ..particles.experiments import check, estimate_dim, levels_dim, merge_dim, run_level_dim  # noqa: F401
 

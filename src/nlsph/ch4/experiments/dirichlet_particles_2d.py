@@ -1,4 +1,4 @@
-"""The 2D Dirichlet closures around the hole of §4.2.1 as particle schemes (issue 13)."""
+"""The 2D Dirichlet closures around the hole of §4.2.1 as particle schemes (beyond the thesis)."""
 
 from ..particles.experiments import check, estimate_dim, levels_dim, merge_dim, run_level_dim  # noqa: F401
 

@@ -1,4 +1,4 @@
-"""Chapter-4 Dirichlet methods as SPH-like particle schemes (issue 13).
+"""Chapter-4 Dirichlet methods as SPH-like particle schemes (beyond the thesis).
 
 ``layouts``  particles (uniform, perturbed), volumes and ghost particles in 1D and 2D;
 ``schemes``  the particle operators of ``proposed``, ``constant``, ``morris`` and its

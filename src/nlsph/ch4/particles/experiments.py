@@ -1,4 +1,4 @@
-"""The particle experiments of issue 13: ``dirichlet_particles_1d`` and ``dirichlet_particles_2d``.
+"""The particle experiments (beyond the thesis): ``dirichlet_particles_1d`` and ``dirichlet_particles_2d``.
 
 Sweeps (``ratio`` coordinate): delta/h fixed at each of ``ratios`` over ``deltas``, and
 the path h = delta^2 (``ratio = "h=delta^2"``) over ``path_deltas``.  Layouts: ``uniform``
@@ -26,11 +26,16 @@ if TYPE_CHECKING:
     import xarray as xr
 
 PATH = "h=delta^2"
-# thesis' continuum orders (Props 9-12, §4.2.1) that a consistent particle scheme would keep
+# The continuum order of each method, as measured by dirichlet_1d and dirichlet_2d, that a
+# consistent particle scheme would keep (the prediction the claims ledger compares with).
+# 1D: Props 9-11 (proposed 2, constant 1, Morris 2) and capped Morris 1.  2D: Prop. 12 for
+# the proposed method; Morris and its radial-distance variant are second order in the
+# continuum (dirichlet_2d: 2.03 and 2.01), not first order as §4.2.1 claims (the bracket
+# there omits u(x*) int w); constant extension and capped Morris are first order.
 EXPECTED_ORDER_1D = {"proposed": 2.0, "proposed_volfrac": 2.0, "constant": 1.0, "morris": 2.0,
                      "morris_capped": 1.0}
-EXPECTED_ORDER_2D = {"proposed": 2.0, "proposed_volfrac": 2.0, "constant": 1.0, "morris": 1.0, "morris_capped": 1.0,
-                     "morris_radial": 1.0}
+EXPECTED_ORDER_2D = {"proposed": 2.0, "proposed_volfrac": 2.0, "constant": 1.0, "morris": 2.0, "morris_capped": 1.0,
+                     "morris_radial": 2.0}
 
 
 def _ratio_labels(cfg):
@@ -271,7 +276,7 @@ def merge_dim(dim: int, cfg: dict, parts: list[xr.Dataset]) -> xr.Dataset:
     ds.attrs["beta_max"] = BETA_MAX
     _describe(ds, {})
     ds.attrs["thesis_reproduces"] = (
-        "beyond the thesis (issue 13): the chapter-4 Dirichlet closures (4.3)/(4.10), (4.5), "
+        "beyond the thesis: the chapter-4 Dirichlet closures (4.3)/(4.10), (4.5), "
         "(4.6)-(4.7) as SPH-like particle schemes, " + ("1D, Props 9-11" if dim == 1 else "2D, §4.2.1"))
     return ds
 
