@@ -30,7 +30,7 @@ from nlsph.pipeline.config import check_resources, load_config, validate_config
 from nlsph.pipeline.freshness import reconcile  # noqa: F401
 from nlsph.pipeline.io import remove_stale_tmp  # noqa: F401
 from nlsph.pipeline.registry import assign_stamps, chapters, plan
-from nlsph.publish.report import rst_text, table_summary  # noqa: F401
+from nlsph.publish.report import claims_summary, rst_text, table_summary  # noqa: F401
 from nlsph.pipeline.runner.patches import limit_reevaluation_timers  # noqa: F401
 
 repo = Path({repo!r})

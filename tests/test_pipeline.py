@@ -17,7 +17,7 @@ from nlsph.pipeline.config import ConfigError, validate_chapter, validate_config
 from nlsph.pipeline.registry import chapters, plan
 
 SCHEMA = REPO / "workflow" / "schemas" / "ch2.schema.yaml"
-GLOBAL = {"summary", "manifest", "all"}     # read every table / every result
+GLOBAL = {"summary", "claims", "manifest", "all"}     # read every table / every result
 
 
 @pytest.mark.parametrize("key,value,message", [
@@ -231,11 +231,11 @@ def test_up_to_date_after_a_run(quick_run):
     ("ch4/dirichlet1d/figures.py", {"fig4_error", "fig4_profile", "fig4_stability", "fig4_truncation"}),
     # one chapter-3 experiment: it, its table, its figure, the chapter summary; not navier_dynamic
     ("ch3/experiments/navier_steady.py", {"navier_steady", "table_navier_steady", "fig3_navier",
-                                          "benchmark_ch3", "summary", "manifest"}),
+                                          "benchmark_ch3", "summary", "claims", "manifest"}),
     # a table module shared by the chapter-3 tables
     ("ch3/tables.py", {f"table_{n}" for n in ("symbol_bounds", "stokes_steady", "stokes_unsteady", "helmholtz",
                                               "navier_steady", "navier_dynamic", "lemma15_kernel",
-                                              "spectral_modes")} | {"summary"}),
+                                              "spectral_modes")} | {"summary", "claims"}),
 ])
 def test_edit_reruns_exactly_the_jobs_that_import_it(quick_run, module, expected):
     with edited(quick_run / "src/nlsph" / module):

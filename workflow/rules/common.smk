@@ -10,7 +10,7 @@ from nlsph.pipeline.freshness import reconcile
 from nlsph.pipeline.io import remove_stale_tmp
 from nlsph.pipeline.runner.client import HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_VARS
 from nlsph.pipeline.registry import assign_stamps, chapters, plan
-from nlsph.publish.report import rst_text, table_summary
+from nlsph.publish.report import claims_summary, rst_text, table_summary
 from nlsph.pipeline.runner.patches import limit_reevaluation_timers
 
 SCHEMAS = REPO / "workflow" / "schemas"
@@ -104,10 +104,11 @@ def outputs(job):
 
 
 def caption(job):
-    """The caption: what the thesis claims, then (in a report) the verdicts read from
-    the rate tables."""
+    """The caption: what the thesis claims, then (in a report) the claims of the ledger
+    these tables test with their outcomes (results/claims.csv), and the orders read
+    from the rate tables."""
     tables = job.caption_tables if REPORT else []
-    parts = [job.caption] + [table_summary(t) for t in tables]
+    parts = [job.caption, claims_summary(tables)] + [table_summary(t) for t in tables]
     return rst_text(" ".join(p for p in parts if p))
 
 

@@ -1,11 +1,13 @@
-"""Rewrite the generated blocks of README.md from the results.
+"""Rewrite the generated blocks of README.md and of the report's first page from the results.
 
-    python workflow/scripts/update_readme.py [--readme README.md] [--results results] [--check]
+    python workflow/scripts/update_readme.py [--readme FILE ...] [--results results] [--check]
 
 Every block between ``<!-- BEGIN generated:NAME -->`` and ``<!-- END generated:NAME -->``
-is replaced by ``nlsph.publish.summary.render_block(NAME, results)``; text outside the blocks
-is never touched. ``--check`` writes nothing and exits with 1 (printing a diff) when
-the README differs from what the results give.
+(in reStructuredText: the comment lines ``.. BEGIN generated:NAME`` and ``.. END
+generated:NAME``) is replaced by ``nlsph.publish.summary.render_block(NAME, results)``;
+text outside the blocks is never touched. Without ``--readme`` the files are README.md
+and workflow/report/workflow.rst (the claims table of the report). ``--check`` writes
+nothing and exits with 1 (printing a diff) when a file differs from what the results give.
 """
 import argparse
 import difflib
@@ -17,30 +19,36 @@ from nlsph.publish.summary import update_blocks
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--readme", type=Path, default=Path("README.md"))
+    parser.add_argument("--readme", type=Path, action="append", default=None,
+                        help="a file with generated blocks (repeatable; default: README.md and "
+                             "workflow/report/workflow.rst)")
     parser.add_argument("--results", type=Path, default=Path("results"))
     parser.add_argument("--check", action="store_true",
                         help="exit 1 when the README is not up to date; write nothing")
     args = parser.parse_args(argv)
-    old = args.readme.read_text()
+    files = args.readme or [Path("README.md"), Path("workflow/report/workflow.rst")]
+    return max(_update(f, args.results, args.check) for f in files)
+
+
+def _update(readme: Path, results: Path, check: bool) -> int:
+    old = readme.read_text()
     try:
-        new = update_blocks(old, args.results)
+        new = update_blocks(old, results)
     except ValueError as exc:
-        print(f"{args.readme}: {exc}", file=sys.stderr)
+        print(f"{readme}: {exc}", file=sys.stderr)
         return 2
-    if args.check:
+    if check:
         if new != old:
             sys.stdout.writelines(difflib.unified_diff(
                 old.splitlines(keepends=True), new.splitlines(keepends=True),
-                f"{args.readme} (as is)", f"{args.readme} (from {args.results})"))
-            print(f"{args.readme} differs from {args.results}: run "
+                f"{readme} (as is)", f"{readme} (from {results})"))
+            print(f"{readme} differs from {results}: run "
                   "workflow/scripts/update_readme.py", file=sys.stderr)
             return 1
         return 0
     if new != old:
-        args.readme.write_text(new)
+        readme.write_text(new)
     return 0
-
 
 if __name__ == "__main__":
     sys.exit(main())

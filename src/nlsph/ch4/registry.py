@@ -74,7 +74,9 @@ CHAPTERS = [
                                        "§4.2.1: the truncation-error bracket against delta, ours and printed."),)),
             Experiment("dirichlet_2d",
                        tables=(Table("dirichlet_2d", T2 + "rate_table",
-                                     "§4.2.1: max error against delta (expected: thesis Prop. 12 and §4.2.1)"),),
+                                     "§4.2.1: max error against delta per method (expected: Prop. 12 for proposed, the "
+                                     "O(delta) claimed in §4.2.1 for Morris, the project's predictions for "
+                                     "constant, capped and radial Morris)"),),
                        figures=(Figure("fig4_2d_error", F2 + "fig4_2d_error",
                                        "§4.2.1: ||u_delta - u||_inf against delta for proposed (order 2), "
                                        "Morris and constant extension."),

@@ -259,6 +259,13 @@ def plan(config: dict) -> list[Job]:
              tables + [p for _, p in located.values()],
              "Every fitted series of the pipeline: chapter, experiment, thesis claim, expected and "
              "observed order (all levels and finest three), window, verdict, wall time."),
+            ("claims", "nlsph.publish.claims:job",
+             {"out": "results/claims.csv", "md": "results/claims.md", "html": "results/claims.html",
+              "series": "results/claims_series.csv"},
+             tables,
+             "Every numbered result of thesis chapters 2-4 and every question beyond the thesis: what it "
+             "states, what tests it and its outcome (holds, holds sharper than stated, refuted, not "
+             "measurable, not yet measured; findings for the questions)."),
             ("manifest", "nlsph.pipeline.manifest:job", {"out": "results/MANIFEST.tsv"}, results, "")):
         code, src = _hash_for("summary", [_split(function)[0]])
         jobs.append(Job(rule=name, role="summary", block="global", outputs=outs, inputs=ins, sources=src,

@@ -75,8 +75,9 @@ from nlsph.ch4.particles.experiments import EXPECTED_ORDER_1D, EXPECTED_ORDER_2D
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["OUTCOMES", "Series", "Check", "Claim", "LEDGER", "claims", "get", "assess",
-           "table_series", "evaluate", "claims_markdown", "write_claims", "job", "main"]
+__all__ = ["OUTCOMES", "Series", "Check", "Claim", "LEDGER", "claims", "get", "matches", "assess",
+           "table_series", "evaluate", "fitted_series", "ownership", "problems", "outcome_counts", "claims_markdown", "readme_block", "rst_block",
+           "write_claims", "job", "main"]
 
 THESIS_OUTCOMES = ("holds", "holds, sharper than stated", "refuted", "not measurable",
                    "not yet measured")
@@ -531,20 +532,24 @@ def table_series(table: pd.DataFrame) -> list[dict]:
 
     if "lsq_order" not in table.columns:
         return []
-    df = table[table["lsq_order"].notna()]
+    df = table[table["lsq_order"].notna()].reset_index(drop=True)
     keys = series_columns(df)
-    groups = df.groupby(keys, sort=False, dropna=False) if keys else [((), df)]
+    x, err = df["x"].to_numpy(float), df["error"].to_numpy(float)
+    level = df["level"].to_numpy() if "level" in df.columns else np.arange(len(df))
+    nan = np.full(len(df), np.nan)
+    te = df["expected_order"].to_numpy(float) if "expected_order" in df.columns else nan
+    lo = df["window_low"].to_numpy(float) if "window_low" in df.columns else nan
+    hi = df["window_high"].to_numpy(float) if "window_high" in df.columns else nan
+    groups = (df.groupby(keys, sort=False, dropna=False).indices if keys
+              else {(): np.arange(len(df))})
     out = []
-    for key, g in groups:
+    for key, idx in groups.items():
         key = key if isinstance(key, tuple) else (key,)
-        g = g.sort_values("level") if "level" in g.columns else g
-        first = g.iloc[0]
+        idx = idx[np.argsort(level[idx], kind="stable")]
         kd = dict(zip(keys, key, strict=True))
         out.append({"label": series_label(kd), "key": {k: str(v) for k, v in kd.items()},
-                    "x": g["x"].to_numpy(float), "error": g["error"].to_numpy(float),
-                    "table_expected": float(first.get("expected_order", np.nan)),
-                    "table_window": (float(first.get("window_low", np.nan)),
-                                     float(first.get("window_high", np.nan)))})
+                    "x": x[idx], "error": err[idx], "table_expected": float(te[idx[0]]),
+                    "table_window": (float(lo[idx[0]]), float(hi[idx[0]]))})
     return out
 
 
@@ -618,11 +623,22 @@ def _window_for(test: Series, s: dict, p: float) -> tuple[float, float]:
 
 
 # ----------------------------------------------------------------------------- evaluation
+_TABLES: dict = {}                 # (path, mtime, size) -> (table, its fitted series)
+
+
 def _read(results: Path, table: str):
+    """(table, its fitted series) of ``results/tables/<table>.csv``, or None; read once per file version."""
     import pandas as pd
 
     path = results / "tables" / f"{table}.csv"
-    return pd.read_csv(path) if path.exists() else None
+    if not path.exists():
+        return None
+    st = path.stat()
+    key = (str(path.resolve()), st.st_mtime_ns, st.st_size)
+    if key not in _TABLES:
+        df = pd.read_csv(path)
+        _TABLES[key] = (df, table_series(df))
+    return _TABLES[key]
 
 
 _SAFE = {"str": str, "bool": bool, "float": float, "int": int, "len": len, "abs": abs, "min": min, "max": max}
@@ -663,7 +679,7 @@ def _range(v, spec=".2f") -> str:
     return lo if lo == hi else f"{lo} to {hi}"
 
 
-def evaluate(results="results") -> tuple[pd.DataFrame, pd.DataFrame]:
+def evaluate(results="results", ledger=None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Every claim's outcome, and every fitted series' claim and status, from ``results``.
 
     Parameters
@@ -681,6 +697,9 @@ def evaluate(results="results") -> tuple[pd.DataFrame, pd.DataFrame]:
         One row per (claim test, fitted series): ``claim``, ``owner`` (the test owns the
         series), ``table``, ``series``, ``expected``, ``window_low``/``window_high``,
         ``order_all``, ``order_finest``, ``last_order``, ``n_levels``, ``status``, ``reason``.
+
+    ledger : sequence of Claim, optional
+        The claims to evaluate (default: :func:`claims`).
 
     Raises
     ------
@@ -700,20 +719,21 @@ def evaluate(results="results") -> tuple[pd.DataFrame, pd.DataFrame]:
         return cache[name]
 
     crow, srow = [], []
-    for c in claims():
+    for c in (claims() if ledger is None else ledger):
         statuses, checks, measured, tables = [], [], [], []
         missing = [t.table for t in c.tests if table(t.table) is None]
         for t in c.tests:
-            df = table(t.table)
-            if df is None:
+            got = table(t.table)
+            if got is None:
                 continue
+            df, all_series = got
             tables.append(t.table)
             if isinstance(t, Check):
                 st, text = _eval_check(t, df)
                 checks.append(st)
                 measured.append(text)
                 continue
-            chosen = [s for s in table_series(df) if matches(s["label"], t.where)]
+            chosen = [s for s in all_series if matches(s["label"], t.where)]
             if not chosen:
                 raise ValueError(f"claim {c.id}: no series of {t.table} matches {t.where!r}")
             fin, allf = [], []
@@ -806,6 +826,62 @@ def _worst(rows) -> str:
             f"last order {r['last_order']:.2f}, expected {r['expected']:g} ({r['status']})")
 
 
+def fitted_series(results) -> list[tuple[str, str]]:
+    """(table, series label) of every fitted series under ``results/tables``."""
+    import pandas as pd
+
+    out = []
+    for csv in sorted((Path(results) / "tables").glob("*.csv")):
+        out += [(csv.stem, s["label"]) for s in _read(csv.parents[1], csv.stem)[1]]
+    return out
+
+
+def ownership(results="results", ledger=None) -> dict[str, list]:
+    """Fitted series that no claim owns (``unowned``) or several claims own (``multiple``)."""
+    from collections import Counter
+
+    _, series = evaluate(results, ledger)
+    owned = Counter(zip(series.loc[series["owner"].astype(bool), "table"],
+                        series.loc[series["owner"].astype(bool), "series"])) if len(series) else Counter()
+    every = fitted_series(results)
+    return {"unowned": [k for k in every if owned[k] == 0],
+            "multiple": sorted(k for k, n in owned.items() if n > 1)}
+
+
+def problems(results="results", ledger=None) -> list[str]:
+    """What in the ledger names nothing: a test of a table that neither exists under
+    ``results/tables`` nor is a registered table, a test that matches no series or row,
+    a figure no registry has, a pending experiment whose table already exists (connect
+    it), an unknown outcome."""
+    from nlsph.pipeline.registry import chapters, global_tables
+
+    results = Path(results)
+    tables, figures = {t.name for t in global_tables()}, set()
+    for ch in chapters().values():
+        for e in ch.experiments:
+            tables |= {t.name for t in e.tables}
+            figures |= {f.name for f in e.figures}
+    out = []
+    ledger = claims() if ledger is None else ledger
+    for c in ledger:
+        for t in c.tests:
+            if t.table not in tables:
+                out.append(f"{c.id}: table {t.table!r} is no registered table")
+            elif not (results / "tables" / f"{t.table}.csv").exists():
+                out.append(f"{c.id}: table {t.table!r} is not in {results}/tables")
+        out += [f"{c.id}: figure {f!r} is no registered figure" for f in c.figures if f not in figures]
+        out += [f"{c.id}: pending {p!r} has a table in {results}: connect it" for p in c.pending
+                if (results / "tables" / f"{p}.csv").exists()]
+        try:
+            df, _ = evaluate(results, [c])
+        except ValueError as exc:
+            out.append(str(exc))
+            continue
+        if df["outcome"].iloc[0] not in OUTCOMES + ("not yet measured",):
+            out.append(f"{c.id}: unknown outcome {df['outcome'].iloc[0]!r}")
+    return out
+
+
 # ----------------------------------------------------------------------------- rendering
 def _cell(v) -> str:
     return str(v).replace("|", "\\|").replace("\n", " ")
@@ -853,22 +929,60 @@ def claims_markdown(df: pd.DataFrame, prefix: str = "", title: bool = True) -> s
 
 def readme_block(results) -> str:
     """The README block ``claims``: counts, then one row per claim (outcome first)."""
-    import pandas as pd
-
-    results = Path(results)
-    path = results / "claims.csv"
-    if path.exists():
-        df = pd.read_csv(path, keep_default_na=False)
-        df["beyond_thesis"] = df["beyond_thesis"].astype(str).isin(["True", "true", "1"])
-    else:
-        df = evaluate(results)[0]
+    df = _load(Path(results))
     lines = [outcome_counts(df) + ".", "",
              "| outcome | result | statement | measured | evidence |", "|---|---|---|---|---|"]
     for _, r in df.iterrows():
         result = f"{r['id']} ({r['section']})" + (", beyond the thesis" if r["beyond_thesis"] else "")
-        measured = r["measured"] if not r["reason"] else f"{r['measured']}. {r['reason']}"
+        measured = _measured(r)
         lines.append("| " + " | ".join(_cell(v) for v in (
             f"**{r['outcome']}**", result, r["statement"], measured, _links(r, ""))) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _measured(r) -> str:
+    """What was measured, then why the outcome is what it is."""
+    m, why = str(r["measured"]), str(r["reason"])
+    if m in ("", "-"):
+        return why or "-"
+    return f"{m}. {why}" if why else m
+
+
+def _load(results: Path) -> pd.DataFrame:
+    import pandas as pd
+
+    path = results / "claims.csv"
+    if path.exists():
+        df = pd.read_csv(path, keep_default_na=False)
+        df["beyond_thesis"] = df["beyond_thesis"].astype(str).isin(["True", "true", "1"])
+        return df
+    return evaluate(results)[0]
+
+
+def rst_block(results) -> str:
+    """The claims table in reStructuredText for the first page of the HTML report: outcome
+    first, each row linking to its figures and tables (report items, opened in place)."""
+    from nlsph.publish.report import rst_text
+
+    df = _load(Path(results))
+
+    def link(label, path):
+        return f"`{rst_text(label)} <javascript:app.showResultInfo('{path}')>`__"
+
+    lines = [rst_text(outcome_counts(df)) + ".", "", ".. list-table::", "   :header-rows: 1",
+             "   :widths: 12 14 40 26 8", ""]
+    head = ("outcome", "result", "statement", "measured", "evidence")
+    lines.append("   * - " + head[0])
+    lines += [f"     - {h}" for h in head[1:]]
+    for _, r in df.iterrows():
+        result = f"{r['id']} ({r['section']})" + (", beyond the thesis" if r["beyond_thesis"] else "")
+        measured = _measured(r)
+        links = [link(f, f"figures/{f}.png") for f in str(r["figures"]).split()]
+        links += [link(t, f"results/tables/{t}.html") for t in str(r["tested_by"]).split()]
+        cells = [f"**{r['outcome']}**", rst_text(result), rst_text(r["statement"]),
+                 rst_text(measured), ", ".join(links) or "-"]
+        lines.append("   * - " + cells[0])
+        lines += [f"     - {c}" for c in cells[1:]]
     return "\n".join(lines) + "\n"
 
 

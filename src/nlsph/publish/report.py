@@ -32,11 +32,35 @@ def series_summary(df: pd.DataFrame) -> str:
     per = df.groupby(series_id).first()
     exp = sorted({float(e) for e in np.round(per["expected_order"].astype(float), 2) if np.isfinite(e)})
     lsq = per["lsq_order"].astype(float)
-    ok = per["pass"].astype(str).str.lower().isin(["true", "pass"])
-    fails = len(per) - int(ok.sum())
-    verdict = "all pass" if fails == 0 else f"{fails} FAIL"
+    word = per["pass"].astype(str).str.lower().map(
+        {"true": "pass", "pass": "pass", "false": "outside the window"}).fillna(per["pass"].astype(str))
+    counts = word.value_counts()
+    if counts.get("pass", 0) == len(per):
+        verdict = "all pass"
+    else:
+        verdict = ", ".join(f"{n} {w}" for w, n in counts.items())
     return (f"{len(per)} fitted series; expected order {', '.join(f'{e:g}' for e in exp) or 'none stated'}; "
-            f"observed least-squares orders {lsq.min():.2f} to {lsq.max():.2f}; verdict: {verdict}.")
+            f"observed least-squares orders {lsq.min():.2f} to {lsq.max():.2f}; against the table's "
+            f"expected order: {verdict} (what this means for each thesis claim: results/claims.md).")
+
+
+def claims_summary(csv_paths) -> str:
+    """The ledger claims tested by these tables, with their outcomes: one sentence read
+    from ``claims.csv`` beside the ``tables/`` folder of the first path ('' when absent)."""
+    import pandas as pd
+
+    paths = [Path(p) for p in csv_paths]
+    if not paths:
+        return ""
+    try:
+        df = pd.read_csv(paths[0].parents[1] / "claims.csv", keep_default_na=False)
+    except (OSError, ValueError):
+        return ""
+    names = {p.stem for p in paths}
+    hit = df[df["tested_by"].map(lambda t: bool(names & set(str(t).split())))]
+    if hit.empty:
+        return ""
+    return "Claims tested here: " + "; ".join(f"{r.id}: {r.outcome}" for r in hit.itertuples()) + "."
 
 
 def table_summary(csv_path) -> str:

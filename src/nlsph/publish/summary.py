@@ -10,7 +10,9 @@ The README quotes results only through generated text, rewritten by
 ``workflow/scripts/update_readme.py`` from the results (:func:`update_blocks`):
 
 * blocks, ``<!-- BEGIN generated:NAME -->`` ... ``<!-- END generated:NAME -->``
-  (the block names are in :func:`render_block`);
+  (the block names are in :func:`render_block`); in a reStructuredText file (the
+  report's ``workflow/report/workflow.rst``) the markers are the comment lines
+  ``.. BEGIN generated:NAME`` and ``.. END generated:NAME``;
 * inline values in the prose, ``<!--v EXPR -->2.03<!--/v-->``: the text between the
   markers is replaced by ``str(eval(EXPR))`` in the namespace of
   :class:`InlineValues` (``order``, ``orders``, ``nc``, ``csv``, ``f``, ``rng``, ...),
@@ -41,6 +43,8 @@ COLUMNS = ("chapter", "experiment", "series", "claim", "expected_order", "order_
 _SKIP_DIRS = {"tables", "benchmarks", "logs"}
 BLOCK_RE = re.compile(r"(<!-- BEGIN generated:(?P<name>[\w.-]+) -->\n)(?P<body>.*?)"
                       r"(<!-- END generated:(?P=name) -->)", re.S)
+RST_BLOCK_RE = re.compile(r"(^\.\. BEGIN generated:(?P<name>[\w.-]+)\n\n)(?P<body>.*?)"
+                          r"(^\.\. END generated:(?P=name)$)", re.S | re.M)
 
 
 def _verdict(value) -> str:
@@ -255,7 +259,10 @@ def render_block(name: str, results) -> str:
     Parameters
     ----------
     name : str
-        ``results-at-a-glance`` (:func:`at_a_glance` of ``summary.csv``),
+        ``claims`` (the claims ledger, one row per claim, outcome first:
+        :func:`nlsph.publish.claims.readme_block`), ``claims-rst`` (the same table in
+        reStructuredText for the report's first page), ``results-at-a-glance``
+        (:func:`at_a_glance` of ``summary.csv``),
         ``series-<experiment>`` (that experiment's rows of the summary),
         ``wall-times`` (wall time of every experiment, from the result files),
         ``ch2-interactions`` (chapter 2's ns per interaction against the project's speed targets),
@@ -274,6 +281,14 @@ def render_block(name: str, results) -> str:
         For an unknown block name or an experiment without fitted series.
     """
     results = Path(results)
+    if name == "claims":
+        from nlsph.publish.claims import readme_block
+
+        return readme_block(results)
+    if name == "claims-rst":
+        from nlsph.publish.claims import rst_block
+
+        return rst_block(results)
     if name == "results-at-a-glance":
         return at_a_glance(_load_summary(results))
     if name.startswith("series-"):
@@ -299,7 +314,7 @@ def render_block(name: str, results) -> str:
         return _pipeline_wall_time_block(results)
     if name == "ch2-interactions":
         return _ch2_interactions_block(results)
-    raise ValueError(f"unknown README block {name!r} (known: results-at-a-glance, "
+    raise ValueError(f"unknown README block {name!r} (known: claims, claims-rst, results-at-a-glance, "
                      "series-<experiment>, wall-times, time-to-error, stability, job-times, "
                      "pipeline-wall-time, ch2-interactions)")
 
@@ -584,7 +599,13 @@ def update_blocks(text: str, results) -> str:
     if not n_open == n_close == n_inline:
         raise ValueError(f"unmatched inline-value markers: {n_open} '<!--v ', {n_close} '<!--/v-->', "
                          f"{n_inline} well-formed pairs")
+    rst_begins = re.findall(r"^\.\. BEGIN generated:([\w.-]+)$", text, re.M)
+    rst_ends = re.findall(r"^\.\. END generated:([\w.-]+)$", text, re.M)
+    rst_found = [m["name"] for m in RST_BLOCK_RE.finditer(text)]
+    if sorted(rst_begins) != sorted(rst_found) or sorted(rst_ends) != sorted(rst_found):
+        raise ValueError(f"unmatched generated-block markers: .. BEGIN {rst_begins}, .. END {rst_ends}")
     text = BLOCK_RE.sub(lambda m: m.group(1) + render_block(m["name"], results) + m.group(4), text)
+    text = RST_BLOCK_RE.sub(lambda m: m.group(1) + render_block(m["name"], results) + "\n" + m.group(4), text)
     values = InlineValues(results)
     return INLINE_RE.sub(lambda m: m.group(1) + render_inline(m["expr"], values) + m.group(4), text)
 
