@@ -26,7 +26,7 @@ if (
     and not REPORT
     and not {"-n", "--dry-run", "--dryrun", "--lint"} & set(sys.argv)
 ):
-    from nlsph import jobserver
+    from nlsph.pipeline.runner import server as jobserver
 
     jobserver.spawn(
         os.getcwd(), str(REPO / "src"), ".snakemake/log/nlsph-jobserver.log"
@@ -58,7 +58,7 @@ for _block, _targets in TARGETS.items():
 # code, without ~1 s of interpreter and library start-up per job. NLSPH_JOBSERVER=0
 # turns it off; cluster executors never use it.
 onstart:
-    from nlsph import jobserver
+    from nlsph.pipeline.runner import server as jobserver
 
     if (
         workflow.executor_plugin.name == "local"
@@ -74,12 +74,12 @@ onstart:
 
 
 onsuccess:
-    from nlsph import jobserver
+    from nlsph.pipeline.runner import server as jobserver
 
     jobserver.stop(os.environ.get(jobserver.ENV))
 
 
 onerror:
-    from nlsph import jobserver
+    from nlsph.pipeline.runner import server as jobserver
 
     jobserver.stop(os.environ.get(jobserver.ENV))

@@ -115,7 +115,7 @@ class Check:
     the selected columns (pandas Series) that must be True, e.g. ``"(a2_ok).all()"``;
     None for a question without a numerical prediction (the table's verdicts are
     listed). ``sharper``: optional expression that, when True, says an upper bound is
-    beaten. ``says``: the check in words.
+    beaten (``sharper_says``: that in words). ``says``: the check in words.
     """
 
     table: str
@@ -123,6 +123,7 @@ class Check:
     holds: str | None = None
     query: str = ""
     sharper: str = ""
+    sharper_says: str = ""
 
 
 @dataclass(frozen=True)
@@ -255,7 +256,8 @@ LEDGER: tuple[Claim, ...] = (
           "C <= |lambda_delta^n(xi)| <= 2 sqrt(2)|xi| on Z^2 minus 0, with C independent of n, xi, delta.",
           (Check("symbol_bounds", "min |lambda| > 0 uniformly in delta, n and kernel; |lambda|/|xi| <= 2 sqrt 2",
                  "(min_abs > 0).all() and min_abs.min() >= 0.5 * min_abs.max() and upper_bound_ok.all()",
-                 "op == 'half'", sharper="(max_ratio <= 1 + 1e-9).all()"),),
+                 "op == 'half'", sharper="(max_ratio <= 1 + 1e-9).all()",
+                 sharper_says="|lambda| <= |xi| for every mode, delta and kernel: 2 sqrt(2) is not needed"),),
           how="half-disk symbols of every registered kernel over the lattice modes and a grid of n",
           figures=("fig3_symbol_bounds", "fig_stress_coercivity")),
     Claim("Lemma 11", "3.2.1", "identity",
@@ -310,8 +312,8 @@ LEDGER: tuple[Claim, ...] = (
           "(no rate stated).",
           (Series("navier_dynamic", "", 1.0),),
           how="convergence stated; the rate is measured against the project's O(delta) prediction. "
-              "At lambda_L = 100 the coarse levels fall faster (1.27-1.56 over all seven levels), "
-              "the finest three give 1.01-1.11: a pre-asymptotic transient, not a sharper rate",
+              "At lambda_L = 100 the coarse levels fall faster than O(delta) and the finest three at "
+              "order 1: a pre-asymptotic transient (counted next), not a sharper rate",
           figures=("fig3_navier",)),
     Claim("Lemma 15", "3.3", "identity",
           "In 1D, E^+ = E^- = a bond-based energy with the radial kernel rho_delta of (3.25).",
@@ -408,7 +410,8 @@ LEDGER: tuple[Claim, ...] = (
           (Check("dirichlet_2d_table", "closed form and quadrature agree to 1e-9; the printed values "
                  "to 0.5 %", "(method_difference < 1e-9).all() and (relative_difference.abs() < 5e-3).all()"),),
           how="closed form (a lens area) and independent chord-wise quadrature; the printed values "
-              "are larger by about 0.35 delta^2 (relative), beyond rounding for the first three",
+              "are slightly larger, by a relative amount that scales like delta^2 "
+              "(relative_difference_over_delta2 in the table)",
           figures=("fig4_2d_table",)),
     Claim("Morris in 2D (4.2.1)", "4.2.1", "rate",
           "Morris' method loses second order in 2D: O(1/delta) truncation at x*, only O(delta) error.",
@@ -492,7 +495,8 @@ LEDGER: tuple[Claim, ...] = (
           (Check("stress_boundary", "verdicts"),), question=True, figures=("fig_stress_boundary",)),
     Claim("Work-precision", "2-4", "qualitative",
           "Error against wall time of every method, and the time to reach a target error.",
-          (Check("work_precision", "levels measured"), Check("time_to_error", "targets")),
+          (Check("work_precision", "levels timed (method, level)"),
+           Check("time_to_error", "target errors, each with its cheapest method")),
           question=True,
           figures=("work_precision_ch2", "work_precision_ch3", "work_precision_ch4_1d", "work_precision_ch4_2d")),
 )
@@ -659,15 +663,15 @@ def _eval_check(check: Check, df) -> tuple[str, str]:
         raise ValueError(f"check on {check.table}: no row matches {check.query!r}")
     if check.holds is None:
         if "verdict" in rows:
-            words = rows["verdict"].astype(str).str.extract(r"^([a-z ]+?)(?: at|;|\(|$)")[0].str.strip()
+            words = rows["verdict"].astype(str).str.replace(r"\s*(\(| at | by ).*$", "", regex=True).str.strip()
             counts = words.value_counts()
             return "finding", ", ".join(f"{n} {w}" for w, n in counts.items()) + f" (of {len(rows)})"
-        return "finding", f"{len(rows)} rows"
+        return "finding", f"{len(rows)} {check.says}"
     ok = bool(_eval(check.holds, rows))
     if not ok:
         return "false", f"{check.says}: not satisfied ({len(rows)} rows)"
     if check.sharper and bool(_eval(check.sharper, rows)):
-        return "sharper", f"{check.says}; sharper form true: {check.sharper}"
+        return "sharper", f"{check.says}; sharper: {check.sharper_says or check.sharper}"
     return "true", f"{check.says} ({len(rows)} rows)"
 
 
@@ -789,17 +793,30 @@ def _outcome(c: Claim, statuses, checks, missing, srow) -> tuple[str, str]:
                 f"{len(fast)} of {n} series faster than predicted"
         if inw + len(fast) == 0:
             return "not as predicted", _worst(mine)
-        return "partly as predicted", f"{inw} of {n} series as predicted; {len(bad)} below: {_worst(mine)}"
+        return "partly as predicted", (f"{inw} of {n} series as predicted, {len(fast)} faster, {len(bad)} "
+                                       f"below; {_worst(mine)}")
     # a thesis claim
     if "false" in checks:
         return "refuted", c.reason or "a check is false"
+    outcome, why = _thesis_outcome(c, statuses, checks, mine, n, bad, fast)
+    pre = [r for r in mine if r["status"] == "in window"
+           and not r["window_low"] <= r["order_all"] <= r["window_high"]]
+    if pre and outcome.startswith("holds"):
+        why += ("; " if why else "") + (
+            f"{len(pre)} series pre-asymptotic: all-level order {_range([r['order_all'] for r in pre])}, "
+            f"finest-level {_range([r['order_finest'] for r in pre])}")
+    return outcome, why
+
+
+def _thesis_outcome(c: Claim, statuses, checks, mine, n, bad, fast) -> tuple[str, str]:
     if c.kind == "convergence":
         conv = [r for r in mine if r["status"] == "invalid" or not r["order_finest"] > 0
                 or r["last_order"] <= 0]
         if conv:
             return "refuted", f"{len(conv)} of {n} series do not converge: {_worst(conv)}"
         return "holds", (f"convergence; measured order {_range([r['order_finest'] for r in mine])} "
-                         f"on the finest levels (all levels {_range([r['order_all'] for r in mine])})")
+                         f"on the finest levels (all levels {_range([r['order_all'] for r in mine])})"
+                         + (f"; {c.how}" if c.how else ""))
     if bad:
         return "refuted", (c.reason + "; " if c.reason else "") + _worst(mine)
     if fast and c.exact:
@@ -828,7 +845,6 @@ def _worst(rows) -> str:
 
 def fitted_series(results) -> list[tuple[str, str]]:
     """(table, series label) of every fitted series under ``results/tables``."""
-    import pandas as pd
 
     out = []
     for csv in sorted((Path(results) / "tables").glob("*.csv")):
