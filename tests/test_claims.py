@@ -198,8 +198,8 @@ def test_no_issue_in_registries_report_docs_and_ledger():
         texts += [c.statement, c.how, c.reason, c.prediction] + [getattr(t, "note", "") or getattr(t, "says", "")
                                                                 for t in c.tests]
     assert [t for t in texts if WORD.search(t)] == []
-    files = [*(REPO / "workflow" / "report").rglob("*"), *(REPO / "docs").rglob("*"),
-             REPO / "config" / "README.md"]
+    files = [*(REPO / "workflow" / "report").rglob("*"), *(REPO / "workflow" / "notes").glob("*.md"),
+             *(REPO / "docs").rglob("*"), REPO / "config" / "README.md"]
     assert _hits(f for f in files if f.is_file()) == []
 
 
@@ -216,7 +216,7 @@ def test_no_issue_in_results():
     assert hits == []
 
 
-@pytest.mark.xfail(strict=False, reason="README.md and workflow/notes are being rewritten (short README "
-                                        "plus docs/); the rewrite purges the word")
-def test_no_issue_in_readme_and_notes():
-    assert _hits([REPO / "README.md", *(REPO / "workflow" / "notes").glob("*.md")]) == []
+@pytest.mark.xfail(strict=False, reason="README.md is being rewritten (a short page plus docs/<chapter>.md); "
+                                        "the rewrite purges the word")
+def test_no_issue_in_readme():
+    assert _hits([REPO / "README.md"]) == []
