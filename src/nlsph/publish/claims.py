@@ -57,6 +57,16 @@ experiment and its rate table ``results/tables/<name>.csv`` exist, add a
 every fitted series of the new table to belong to exactly one claim, and every test
 to name an existing table and match at least one series or row.
 
+Where the outcomes appear
+-------------------------
+``results/claims.{csv,md,html}``, the README block ``claims``, the first page of the
+HTML report (block ``claims-rst`` of ``workflow/report/workflow.rst``) and, in the
+report, every table and figure caption (the claims its tables test, with their
+outcomes: :func:`nlsph.publish.report.claims_summary`).  The netCDF results do not
+carry outcomes: they are written before the claims are evaluated, and a ledger edit
+must not rerun an experiment; each keeps the thesis result it reproduces in its
+``thesis_reproduces`` attribute.
+
 ``python -m nlsph.publish.claims [RESULTS]`` writes the three files into RESULTS.
 """
 
