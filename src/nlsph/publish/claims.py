@@ -670,7 +670,7 @@ def _eval_check(check: Check, df) -> tuple[str, str]:
     """(status, text) of a check: status "true", "sharper", "false" or "finding"."""
     rows = df[_eval(check.query, df).astype(bool)] if check.query else df
     if rows.empty:
-        raise ValueError(f"check on {check.table}: no row matches {check.query!r}")
+        raise LookupError(f"check on {check.table}: no row matches {check.query!r}")
     if check.holds is None:
         if "verdict" in rows:
             words = rows["verdict"].astype(str).str.replace(r"\s*(\(| at | by ).*$", "", regex=True).str.strip()
@@ -693,7 +693,7 @@ def _range(v, spec=".2f") -> str:
     return lo if lo == hi else f"{lo} to {hi}"
 
 
-def evaluate(results="results", ledger=None) -> tuple[pd.DataFrame, pd.DataFrame]:
+def evaluate(results="results", ledger=None, strict: bool = False) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Every claim's outcome, and every fitted series' claim and status, from ``results``.
 
     Parameters
@@ -714,11 +714,14 @@ def evaluate(results="results", ledger=None) -> tuple[pd.DataFrame, pd.DataFrame
 
     ledger : sequence of Claim, optional
         The claims to evaluate (default: :func:`claims`).
+    strict : bool, optional
+        Raise when a test of an existing table matches no series or row; otherwise
+        (a configuration that runs fewer methods, say) the test counts as not run.
 
     Raises
     ------
     ValueError
-        When a test of an existing table matches no series or row.
+        With ``strict``, when a test of an existing table matches no series or row.
     """
     import pandas as pd
 
@@ -743,13 +746,22 @@ def evaluate(results="results", ledger=None) -> tuple[pd.DataFrame, pd.DataFrame
             df, all_series = got
             tables.append(t.table)
             if isinstance(t, Check):
-                st, text = _eval_check(t, df)
+                try:
+                    st, text = _eval_check(t, df)
+                except LookupError as exc:
+                    if strict:
+                        raise ValueError(f"claim {c.id}: {exc}") from None
+                    missing.append(f"{t.table} ({t.query})")
+                    continue
                 checks.append(st)
                 measured.append(text)
                 continue
             chosen = [s for s in all_series if matches(s["label"], t.where)]
             if not chosen:
-                raise ValueError(f"claim {c.id}: no series of {t.table} matches {t.where!r}")
+                if strict:
+                    raise ValueError(f"claim {c.id}: no series of {t.table} matches {t.where!r}")
+                missing.append(f"{t.table} ({t.where})")
+                continue
             fin, allf = [], []
             for s in chosen:
                 p = _expected_for(t, s)
@@ -766,6 +778,8 @@ def evaluate(results="results", ledger=None) -> tuple[pd.DataFrame, pd.DataFrame
             n_in = sum(1 for r in srow[-len(chosen):] if r["status"] == "in window")
             measured.append(f"{t.table}{' (' + t.where + ')' if t.where else ''}: finest-level order "
                             f"{_range(fin)} (all levels {_range(allf)}), {n_in} of {len(chosen)} in window")
+        if missing and (statuses or checks):
+            measured.append(f"not in these results: {', '.join(missing)}")
         outcome, reason = _outcome(c, statuses, checks, missing, srow)
         crow.append({"outcome": outcome, "id": c.id, "section": c.section, "kind": c.kind,
                      "beyond_thesis": c.question, "statement": c.statement,
@@ -784,7 +798,7 @@ def _outcome(c: Claim, statuses, checks, missing, srow) -> tuple[str, str]:
         why = ("its experiment" + ("s " if len(c.pending) > 1 else " ") + ", ".join(c.pending)
                + " not yet in the archive") if c.pending else ""
         if missing:
-            why = f"table{'s' if len(missing) > 1 else ''} {', '.join(missing)} not in the archive"
+            why = f"not in these results: {', '.join(missing)}"
         return "not yet measured", why
     n = len(statuses)
     bad = [s for s in statuses if s in ("slower", "stalled", "invalid")]
@@ -899,7 +913,7 @@ def problems(results="results", ledger=None) -> list[str]:
         out += [f"{c.id}: pending {p!r} has a table in {results}: connect it" for p in c.pending
                 if (results / "tables" / f"{p}.csv").exists()]
         try:
-            df, _ = evaluate(results, [c])
+            df, _ = evaluate(results, [c], strict=True)
         except ValueError as exc:
             out.append(str(exc))
             continue
