@@ -737,7 +737,7 @@ def evaluate(results="results", ledger=None, strict: bool = False) -> tuple[pd.D
 
     crow, srow = [], []
     for c in (claims() if ledger is None else ledger):
-        statuses, checks, measured, tables = [], [], [], []
+        statuses, checks, measured, tables, failed = [], [], [], [], []
         missing = [t.table for t in c.tests if table(t.table) is None]
         for t in c.tests:
             got = table(t.table)
@@ -755,6 +755,8 @@ def evaluate(results="results", ledger=None, strict: bool = False) -> tuple[pd.D
                     continue
                 checks.append(st)
                 measured.append(text)
+                if st == "false":
+                    failed.append(text)
                 continue
             chosen = [s for s in all_series if matches(s["label"], t.where)]
             if not chosen:
@@ -781,6 +783,8 @@ def evaluate(results="results", ledger=None, strict: bool = False) -> tuple[pd.D
         if missing and (statuses or checks):
             measured.append(f"not in these results: {', '.join(missing)}")
         outcome, reason = _outcome(c, statuses, checks, missing, srow)
+        if outcome in ("refuted", "not as predicted") and failed:
+            reason = "; ".join(failed) + (f"; {reason}" if reason and reason != "a check is false" else "")
         crow.append({"outcome": outcome, "id": c.id, "section": c.section, "kind": c.kind,
                      "beyond_thesis": c.question, "statement": c.statement,
                      "prediction": c.prediction, "measured": "; ".join(measured) or "-",
