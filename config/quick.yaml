@@ -49,7 +49,7 @@ ch2:
     delta: 0.2
     N: [640, 1280, 2560, 5120]
     seeds: [0, 1, 2, 3]
-  # --- stress tests (issue 12), reduced
+  # --- stress tests, reduced
   stress_cfl:
     models: ["I", "II"]
     horizons: [fixed, h2]
@@ -111,7 +111,7 @@ ch4_1d:
     kernels: [constant, linear]
     n_xi: 60
     n_bulk: 201
-  # --- stress test (issue 12), reduced
+  # --- stress test, reduced
   stress_boundary:
     methods: [proposed, morris, morris_capped]
     kernel: constant
@@ -209,7 +209,7 @@ ch3:
     path_delta0: 0.4
     path_N0: 8
     path_levels: 3
-  # --- stress test (issue 12), reduced
+  # --- stress test, reduced
   stress_coercivity:
     kernels: [constant]
     N: [16, 32]

@@ -53,7 +53,7 @@ properties:
       N: {type: array, minItems: 2, items: {type: integer, minimum: 16}, description: "particle numbers, h = 2 pi / N"}
       seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0},
               description: "jittered layout: each level is the maximum over these realisations"}
-  # --- stress experiments (issue 12)
+  # --- stress experiments
   stress_cfl:
     type: object
     additionalProperties: false

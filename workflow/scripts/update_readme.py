@@ -5,7 +5,8 @@
 Every block between ``<!-- BEGIN generated:NAME -->`` and ``<!-- END generated:NAME -->``
 is replaced by ``nlsph.publish.summary.render_block(NAME, results)``, and every inline
 value ``<!--v EXPR -->...<!--/v-->`` by what EXPR gives; text outside the markers is
-never touched.  Without FILE (or ``--readme FILE``), the documents are README.md,
+never touched (in reStructuredText the markers are the comment lines ``.. BEGIN generated:NAME``
+and ``.. END generated:NAME``).  Without FILE (or ``--readme FILE``), the documents are README.md,
 every docs/*.md of the repository and workflow/report/workflow.rst.  ``--check`` writes nothing and exits with 1
 (printing a diff) when a document differs from what the results give.
 """

@@ -10,7 +10,9 @@ The README quotes results only through generated text, rewritten by
 ``workflow/scripts/update_readme.py`` from the results (:func:`update_blocks`):
 
 * blocks, ``<!-- BEGIN generated:NAME -->`` ... ``<!-- END generated:NAME -->``
-  (the block names are in :func:`render_block`);
+  (the block names are in :func:`render_block`); in a reStructuredText file (the
+  report's ``workflow/report/workflow.rst``) the markers are the comment lines
+  ``.. BEGIN generated:NAME`` and ``.. END generated:NAME``;
 * inline values in the prose, ``<!--v EXPR -->2.03<!--/v-->``: the text between the
   markers is replaced by ``str(eval(EXPR))`` in the namespace of
   :class:`InlineValues` (``order``, ``orders``, ``nc``, ``csv``, ``f``, ``rng``, ...),
@@ -40,6 +42,8 @@ COLUMNS = ("chapter", "experiment", "series", "claim", "expected_order", "order_
            "order_finest3", "n_levels", "window", "verdict", "wall_time_s")
 BLOCK_RE = re.compile(r"(<!-- BEGIN generated:(?P<name>[\w.-]+) -->\n)(?P<body>.*?)"
                       r"(<!-- END generated:(?P=name) -->)", re.S)
+RST_BLOCK_RE = re.compile(r"(^\.\. BEGIN generated:(?P<name>[\w.-]+)\n\n)(?P<body>.*?)"
+                          r"(^\.\. END generated:(?P=name)$)", re.S | re.M)
 
 
 def _verdict(value) -> str:
@@ -250,10 +254,13 @@ def render_block(name: str, results) -> str:
     Parameters
     ----------
     name : str
-        ``results-at-a-glance`` (:func:`at_a_glance` of ``summary.csv``),
+        ``claims`` (the claims ledger, one row per claim, outcome first:
+        :func:`nlsph.publish.claims.readme_block`), ``claims-rst`` (the same table in
+        reStructuredText for the report's first page), ``results-at-a-glance``
+        (:func:`at_a_glance` of ``summary.csv``),
         ``series-<experiment>`` (that experiment's rows of the summary),
         ``wall-times`` (wall time of every experiment, from the result files),
-        ``ch2-interactions`` (chapter 2's ns per interaction against issue 9's targets),
+        ``ch2-interactions`` (chapter 2's ns per interaction against the project's speed targets),
         or one of the other blocks that the error below lists.
     results : path
         The results directory (``summary.csv`` is built if absent).
@@ -269,6 +276,14 @@ def render_block(name: str, results) -> str:
         For an unknown block name or an experiment without fitted series.
     """
     results = Path(results)
+    if name == "claims":
+        from nlsph.publish.claims import readme_block
+
+        return readme_block(results)
+    if name == "claims-rst":
+        from nlsph.publish.claims import rst_block
+
+        return rst_block(results)
     if name == "results-at-a-glance":
         return at_a_glance(_load_summary(results))
     if name.startswith("series-"):
@@ -278,8 +293,6 @@ def render_block(name: str, results) -> str:
         if df.empty:
             raise ValueError(f"README block {name}: no fitted series of {experiment!r}")
         return "\n".join(summary_markdown(df).splitlines()[2:]) + "\n"
-    if name == "claims":                   # the claims table (results/claims.md, if any)
-        return _claims_block(results)
     if name == "wall-times":
         lines = ["| chapter | experiment | wall time (s) |", "|---|---|---|"]
         for experiment, (chapter, nc) in sorted(_chapters(results).items(),
@@ -296,7 +309,7 @@ def render_block(name: str, results) -> str:
         return _pipeline_wall_time_block(results)
     if name == "ch2-interactions":
         return _ch2_interactions_block(results)
-    raise ValueError(f"unknown README block {name!r} (known: results-at-a-glance, "
+    raise ValueError(f"unknown README block {name!r} (known: claims, claims-rst, results-at-a-glance, "
                      "series-<experiment>, wall-times, time-to-error, stability, job-times, "
                      "pipeline-wall-time, ch2-interactions)")
 
@@ -336,7 +349,7 @@ def _pipeline_wall_time_block(results: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-#: issue 9's chapter-2 targets per path (ns per particle-neighbour interaction per step):
+#: the project's chapter-2 speed targets per path (ns per particle-neighbour interaction per step):
 #: <= 2 on the paths with many neighbours, <= 10 on delta = h^2; none on delta = 4h
 CH2_TARGET_NS = {"fixed": 2.0, "sqrt_h": 2.0, "h2": 10.0}
 _CH2_EXPERIMENTS = ("model1_fixed", "model1_ac", "model2_fixed", "model2_ac")
@@ -345,7 +358,7 @@ _CH2_PATHS = {"fixed": "fixed horizon", "4h": "δ = 4h", "sqrt_h": "δ = √h", 
 
 def _ch2_interactions_block(results: Path) -> str:
     """Cost per particle-neighbour interaction of the chapter-2 experiments at their finest
-    N (benchmarks/ch2.csv, measured inside the archived jobs), against issue 9's targets."""
+    N (benchmarks/ch2.csv, measured inside the archived jobs), against the project's speed targets."""
     path = results / "benchmarks" / "ch2.csv"
     if not path.exists():
         return "(ch2.csv not computed)\n"
@@ -368,17 +381,6 @@ def _ch2_interactions_block(results: Path) -> str:
                      f"| {target} |")
     return "\n".join(lines) + "\n"
 
-
-def _claims_block(results: Path) -> str:
-    """The claims table: ``claims.md`` of the results (written by the claims job) without
-    its title; empty while the archive has none."""
-    path = results / "claims.md"
-    if not path.exists():
-        return ""
-    lines = path.read_text().splitlines()
-    while lines and (lines[0].startswith("#") or not lines[0].strip()):
-        lines.pop(0)
-    return "\n".join(lines).rstrip("\n") + "\n"
 
 
 def _time_to_error_block(results: Path) -> str:
@@ -598,7 +600,13 @@ def update_blocks(text: str, results) -> str:
     if not n_open == n_close == n_inline:
         raise ValueError(f"unmatched inline-value markers: {n_open} '<!--v ', {n_close} '<!--/v-->', "
                          f"{n_inline} well-formed pairs")
+    rst_begins = re.findall(r"^\.\. BEGIN generated:([\w.-]+)$", text, re.M)
+    rst_ends = re.findall(r"^\.\. END generated:([\w.-]+)$", text, re.M)
+    rst_found = [m["name"] for m in RST_BLOCK_RE.finditer(text)]
+    if sorted(rst_begins) != sorted(rst_found) or sorted(rst_ends) != sorted(rst_found):
+        raise ValueError(f"unmatched generated-block markers: .. BEGIN {rst_begins}, .. END {rst_ends}")
     text = BLOCK_RE.sub(lambda m: m.group(1) + render_block(m["name"], results) + m.group(4), text)
+    text = RST_BLOCK_RE.sub(lambda m: m.group(1) + render_block(m["name"], results) + "\n" + m.group(4), text)
     values = InlineValues(results)
     return INLINE_RE.sub(lambda m: m.group(1) + render_inline(m["expr"], values) + m.group(4), text)
 
