@@ -129,3 +129,17 @@ def test_2d_work_precision_rows_carry_the_baselines_error():
     ds = dataset([dict(r, size=r["delta"], time_spread_s=r["spread_s"]) for r in rows], "delta", "2D",
                  "scipy.sparse direct solve", 1)
     assert np.isfinite(ds.baseline_error.values).all() and np.isfinite(ds.speedup_over_baseline.values).all()
+
+
+@pytest.mark.parametrize("method", ["proposed", "morris", "constant", "morris_capped", "morris_radial"])
+def test_2d_near_rows_in_blocks_are_the_all_at_once_matrix(method):
+    # the blocked assembly (bounded temporaries) must give the same matrix, bit for bit:
+    # block sizes that leave some blocks without a node of the delta-layer
+    whole = Discretization(method, 0.2, 80, chunk=None)
+    for chunk in (97, 1000):
+        parts = Discretization(method, 0.2, 80, chunk=chunk)
+        assert parts.near.size > 2 * 97
+        for a in ("indptr", "indices", "data"):
+            assert np.array_equal(getattr(whole.S, a), getattr(parts.S, a)), a
+        for k in ("near_moment_residual", "near_min_weight_ratio", "strip_moment_residual"):
+            assert whole.info.get(k) == parts.info.get(k), k

@@ -91,7 +91,11 @@ def bulk_stencil(delta, h, q=8, degree=4):
 
 @dataclass
 class Discretization:
-    """Assembled discrete operator of one method on one grid (see module docstring)."""
+    """Assembled discrete operator of one method on one grid (see module docstring).
+
+    ``chunk``: the near-hole rows are assembled in blocks of at most this many nodes
+    (None: all at once), which bounds the temporaries of the quadrature rules; the
+    matrix is the same bit for bit whatever the block size."""
 
     method: str
     delta: float
@@ -100,6 +104,7 @@ class Discretization:
     degree: int = 3
     info: dict = field(default_factory=dict)
     box: float = L_BOX
+    chunk: int | None = 512
 
     def __post_init__(self):
         if self.method not in METHODS:
@@ -138,9 +143,39 @@ class Discretization:
 
     # ------------------------------------------------------------------ near-hole rows
     def _near_rows(self, near):
+        """Sparse rows (len(near), n_unknowns) of the near-hole nodes, assembled in blocks
+        of at most ``chunk`` nodes (all of them at once for chunk=None).
+
+        Every quantity of a row (base weights, moments, lens and strip rules, the fit)
+        depends on that row's node only, and each block's entries reach the CSR
+        conversion in the order of the all-at-once assembly, so the matrix is the same
+        bit for bit (tests/test_dirichlet2d.py); only the temporaries shrink: the lens
+        and strip rules hold 512 points per node, 5-6 arrays of them alive at once
+        (870 MB for the 17,560 near nodes at delta = 0.025, h = delta/8)."""
+        step = len(near) if not self.chunk else int(self.chunk)
+        stats = {"near_moment_residual": [], "near_min_weight_ratio": [],
+                 "strip_moment_residual": []}
+        blocks, extra = [], {"bhat": [], "Zn": [], "m1": []}
+        for a in range(0, len(near), max(step, 1)):
+            S, st, ex = self._near_block(near[a:a + step])
+            blocks.append(S)
+            for k, v in st.items():
+                stats[k].append(v)
+            for k, v in ex.items():
+                extra[k].append(v)
+        self.info["near_moment_residual"] = float(max(stats["near_moment_residual"]))
+        self.info["near_min_weight_ratio"] = float(min(stats["near_min_weight_ratio"]))
+        if stats["strip_moment_residual"]:
+            self.info["strip_moment_residual"] = float(max(stats["strip_moment_residual"]))
+            self.bhat, self.Zn, self.m1 = (np.concatenate(extra[k]) for k in ("bhat", "Zn", "m1"))
+        S = blocks[0] if len(blocks) == 1 else sp.vstack(blocks, format="csr")
+        return S
+
+    def _near_block(self, near):
         d, h, w = self.delta, self.h, self.w
         x = self.x[near]
         r = self.r[near]
+        stats, extra = {}, {}
         I, Z = offsets(d + h, h)
         W0 = base_weights(REGION_BALL_OMEGA, x, Z, h, d, self.q)
         cut = r < 1.0 + d
@@ -148,8 +183,9 @@ class Discretization:
         lens = geo.lens_rule(x[cut], d) if self.method.startswith("morris") else None
         M = geo.region_moments(x, d, self.degree, lens=lens)
         W, res = fit_weights(W0, Z, M, d, self.degree)
-        self.info["near_moment_residual"] = float(res.max())
-        self.info["near_min_weight_ratio"] = float((W.min(axis=1) / W.max(axis=1)).min())
+        del W0
+        stats["near_moment_residual"] = float(res.max())
+        stats["near_min_weight_ratio"] = float((W.min(axis=1) / W.max(axis=1)).min())
         W *= w
         diag = np.zeros(len(near))
         rows, cols, vals = [], [], []
@@ -181,24 +217,30 @@ class Discretization:
             m1 = w * d * (M[cut, 1] * n[:, 0] + M[cut, 2] * n[:, 1])
             sz1, sz2, sw, dist = geo.strip_rule(x[cut], d)
             Zn = np.sum(sw * dist, axis=1)           # int_I |q_n(y) - y| dy
+            del dist
             bhat = m1 / Zn
             Is, Zs = offsets(1.6 * d + h, h)
             V0 = base_weights(REGION_STRIP, x[cut], Zs, h, d, self.q)
             Ms = geo.moments(sz1, sz2, sw, d, self.degree)
+            del sz1, sz2, sw
             V, res_s = fit_weights(V0, Zs, Ms, d, self.degree)
-            self.info["strip_moment_residual"] = float(res_s.max())
-            self.bhat, self.Zn, self.m1 = bhat, Zn, m1
+            del V0
+            stats["strip_moment_residual"] = float(res_s.max()) if res_s.size else 0.0
+            extra.update(bhat=bhat, Zn=Zn, m1=m1)
             ci = np.flatnonzero(cut)
-            self._append(rows, cols, vals, ci, near, Is, bhat[:, None] * V)
+            V *= bhat[:, None]
+            self._append(rows, cols, vals, ci, near, Is, V)
+            del V
+        del lens
         self._append(rows, cols, vals, np.arange(len(near)), near, I, -W)
+        del W
         rows.append(np.arange(len(near)))
         cols.append(near)
         vals.append(diag)
         rows, cols, vals = map(np.concatenate, (rows, cols, vals))
         S = sp.csr_matrix((vals, (rows, cols)), shape=(len(near), self.idx.size))
         S.sum_duplicates()
-        self.diag_near = S.diagonal(k=0) if False else None
-        return S
+        return S, stats, extra
 
     def _append(self, rows, cols, vals, local, near, I, Wmat):
         r, c, v, bad = _row_entries(local, self.idx[near[local]], np.ascontiguousarray(I),
