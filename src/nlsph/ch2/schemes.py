@@ -21,6 +21,10 @@ import math
 import numba
 import numpy as np
 
+from nlsph import numbacache
+
+numbacache.register()   # before the cache=True kernels: a cache that does not depend on the checkout's path
+
 TWO_PI = 2.0 * math.pi
 
 # fastmath for the neighbour sums, without "contract" and "reassoc": whether LLVM fuses

@@ -15,6 +15,10 @@ import numba as nb
 import numpy as np
 from scipy.integrate import quad
 
+from nlsph import numbacache
+
+numbacache.register()   # before the cache=True kernels: a cache that does not depend on the checkout's path
+
 KERNEL_CONSTANT = 8.0 / np.pi  # w_delta = 8/(pi delta^4) on B_delta (notes item 23)
 
 

@@ -41,6 +41,10 @@ from . import geometry as geo
 from .weights import (REGION_BALL, REGION_BALL_OMEGA, REGION_STRIP, base_weights, fit_weights,
                       offsets)
 
+from nlsph import numbacache
+
+numbacache.register()   # before the cache=True kernels: a cache that does not depend on the checkout's path
+
 BETA_MAX = 1.5  # Morris, Fox & Zhu (1997), notes item 21
 L_BOX = 4.0
 

@@ -14,6 +14,10 @@ import numpy as np
 
 from .geometry import monomial_exponents
 
+from nlsph import numbacache
+
+numbacache.register()   # before the cache=True kernels: a cache that does not depend on the checkout's path
+
 REGION_BALL = 0   # B_delta(x) (no hole): the bulk stencil
 REGION_BALL_OMEGA = 1   # B_delta(x) ∩ Ω
 REGION_STRIP = 2  # I_delta(x) ∩ Ω (notes item 24)
