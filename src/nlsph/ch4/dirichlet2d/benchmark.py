@@ -63,6 +63,12 @@ def measure_level(method, delta, h_ratio=4, repeats=5):
     size, all measured here side by side, and the peak resident memory of the process.
 
     Returns a dict; the ``*_pairs`` entries are times divided by the FFT-pair time.
+    ``gmres_s`` is the whole ``solve`` (preconditioner set-up, iterations, final update
+    and residual check); ``other_per_iteration_pairs`` is what it spends beyond its
+    operator and preconditioner applications, per iteration (mostly classical
+    Gram-Schmidt with its second pass, which runs in almost every iteration).  The
+    FFT pair is measured before and after the solve and the smaller time kept, so on
+    a loaded machine the ratios lean high: compare them within one run.
     """
     import resource
     import time
