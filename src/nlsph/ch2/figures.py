@@ -170,6 +170,8 @@ def fig_truncation(ds):
     caption(fig, "Lemmas 1, 3 (Model I) and 5, 7 (Model II): the schemes' operators at u = cos x minus the "
                  "operators they approximate, sup over stationary particles (uniform solid, graded dashed, "
                  "jittered dotted); the lemmas state order 1 (upper bounds).")
+    return fig
+
 
 # --- stress tests (beyond the thesis): one figure per stress experiment
 STRESS_LS = {"I": "-", "II": "--"}

@@ -153,6 +153,8 @@ def fig3_3d(dsh, dsd):
                title="(3.18): best constant (black), data's ratios")
     axs[0].legend(fontsize=6)
     axs[2].legend(fontsize=6)
+    return fig
+
 
 # --- stress tests (beyond the thesis): one figure per stress experiment
 STRESS_MARK = ["o", "s", "^", "v", "D", "x"]
