@@ -1,6 +1,7 @@
 # Replication pipeline for H. Lee (2021). `snakemake -j2` regenerates every figure and
 # rate table from config/config.yaml; `--configfile FILE` runs FILE instead (the whole
-# configuration, e.g. config/quick.yaml); `snakemake -j2 chapter_ch3` builds one chapter.
+# configuration, e.g. config/quick.yaml); `snakemake -j2 chapter_ch3` builds one chapter;
+# `snakemake -j2 --force figures/fig2_3.pdf` rebuilds one figure (its job alone).
 # The rules are generated from the registries in src/nlsph/<chapter>/registry.py.
 import os
 import sys
@@ -40,6 +41,7 @@ include: "workflow/rules/common.smk"
 
 
 rule all:
+    """Every archived file of the configuration: results (levels included), tables, figures, summaries and their stamps."""
     default_target: True
     input:
         [t for block in TARGETS for t in TARGETS[block]],
@@ -52,6 +54,10 @@ for _block, _targets in TARGETS.items():
             f"chapter_{_block}"
         input:
             _targets,
+
+    workflow.get_rule(f"chapter_{_block}").docstring = (
+        f"Every archived file of the config block {_block}"
+    )
 
 
 # Local runs hand each job to a warm process that forks it (nlsph.pipeline.runner.server): the same
@@ -77,9 +83,15 @@ onsuccess:
     from nlsph.pipeline.runner import server as jobserver
 
     jobserver.stop(os.environ.get(jobserver.ENV))
+    if RUNS_JOBS:  # the backup follows what this run wrote (nlsph.pipeline.safety)
+        safety.back_up(JOBS)
+        safety.unregister_run()
 
 
 onerror:
     from nlsph.pipeline.runner import server as jobserver
 
     jobserver.stop(os.environ.get(jobserver.ENV))
+    if RUNS_JOBS:  # the backup follows what this run wrote (nlsph.pipeline.safety)
+        safety.back_up(JOBS)
+        safety.unregister_run()

@@ -2,6 +2,7 @@
 # Every job runs `python -m nlsph.pipeline.jobs '<spec>'`; see nlsph.pipeline.registry for the job kinds.
 import json
 import re
+import shlex
 import sys
 from collections import defaultdict
 
@@ -12,6 +13,7 @@ from nlsph.pipeline.runner.client import HUGEPAGE_DEFAULT, HUGEPAGE_VAR, THREAD_
 from nlsph.pipeline.registry import assign_stamps, chapters, plan
 from nlsph.publish.report import rst_text, table_summary
 from nlsph.pipeline.runner.patches import limit_reevaluation_timers
+from nlsph.pipeline import safety
 
 SCHEMAS = REPO / "workflow" / "schemas"
 CHAPTERS = chapters()
@@ -29,20 +31,41 @@ LIMITS = validate_config(config, CHAPTERS, SCHEMAS)
 JOBS = plan(config)
 assign_stamps(JOBS)
 check_resources(JOBS, LIMITS)
+# a run that executes jobs (not -n, --list-rules, --report, ...; a cluster job step is none)
+RUNS_JOBS = workflow.is_main_process and safety.runs_jobs(sys.argv)
 if workflow.is_main_process:
     # at most one pending scheduler re-evaluation (Snakemake 9.27.1; nlsph.pipeline.runner.patches)
     limit_reevaluation_timers()
     for _root in ("results", "figures"):
         remove_stale_tmp(_root)
+    # interrupt safety (nlsph.pipeline.safety): what a killed or failed job's outputs were
+    # comes back from the backup before freshness is decided; a dry run only says so
+    if RUNS_JOBS:
+        safety.clear_stale_locks()
+        safety.register_run()
+        safety.restore(JOBS)
+    else:
+        _n = len(safety.missing_with_backup(JOBS))
+        if _n:
+            safety.warn(f"{_n} job(s) miss outputs that a run restores from .snakemake/nlsph-backup/ "
+                        "(the dry run plans them as missing)")
     FRESHNESS = reconcile(JOBS)
+    if RUNS_JOBS:
+        safety.back_up(JOBS)
 
 # jobs use the threads their rule declares, no more (BLAS, numba)
 THREAD_ENV = " ".join(f"{v}={{threads}}" for v in THREAD_VARS)
 # and NumPy's hugepage advice off unless the environment sets it (nlsph.pipeline.runner.client)
 HUGEPAGE_ENV = f"{HUGEPAGE_VAR}=${{{{{HUGEPAGE_VAR}:-{HUGEPAGE_DEFAULT}}}}}"
+# paths quoted for the shell (a checkout path may hold spaces) and braces doubled for
+# Snakemake's formatting of the command
+def _shell_path(p):
+    return shlex.quote(str(p)).replace("{", "{{").replace("}", "}}")
+
+
 RUN = (
-    f"{THREAD_ENV} {HUGEPAGE_ENV} NUMBA_CACHE_DIR=.snakemake/numba-cache PYTHONPATH={REPO / 'src'} "
-    f"{sys.executable} -m nlsph.pipeline.jobs"
+    f"{THREAD_ENV} {HUGEPAGE_ENV} NUMBA_CACHE_DIR=.snakemake/numba-cache PYTHONPATH={_shell_path(REPO / 'src')} "
+    f"{_shell_path(sys.executable)} -m nlsph.pipeline.jobs"
 )
 
 
@@ -134,8 +157,10 @@ TARGETS = defaultdict(list)  # chapter block -> final outputs
 
 for _rule, _jobs in RULES.items():
     _j = _jobs[0]
-    if _j.role in ("table", "figure", "summary"):
-        TARGETS[_j.block].extend(_j.outputs.values())
+    # every archived file is a product of its own (results, levels, tables, figures and
+    # their stamps): none is a mere intermediate that Snakemake would not rebuild if missing
+    for _jj in _jobs:
+        TARGETS[_jj.block].extend([*_jj.outputs.values(), _jj.stamp_file])
     if _j.level is None:
 
         rule:
@@ -186,3 +211,25 @@ for _rule, _jobs in RULES.items():
                 job=_spec(_by),
             shell:
                 RUN + " {params.job:q} 2> {log}"
+
+
+# `snakemake --list-rules` shows what each rule makes: the experiment module's summary
+# line, the table's title, the figure's caption (the registries'), or the summary's files
+def _first_line(text):
+    text = " ".join((text or "").strip().split("\n\n")[0].split())
+    return text if len(text) <= 160 else text[:157] + "..."
+
+
+def rule_description(job):
+    outs = ", ".join(job.outputs.values())
+    if job.role in ("run", "level", "merge"):
+        doc = _first_line(sys.modules[job.spec["module"]].__doc__) or f"experiment {job.spec['experiment']}"
+        if job.role == "level":
+            return f"one level of {job.spec['experiment']} (-> {level_pattern(job.outputs['nc'], job.level)}): {doc}"
+        return f"{doc} (-> {outs}" + (", from its levels)" if job.role == "merge" else ")")
+    what = _first_line(job.caption) or f"writes {outs}"
+    return f"{what} (-> {outs})" if job.caption else what
+
+
+for _rule, _jobs in RULES.items():
+    workflow.get_rule(_rule).docstring = rule_description(_jobs[0])
