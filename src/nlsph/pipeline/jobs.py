@@ -35,12 +35,19 @@ from nlsph.pipeline.runner.client import delegate, process_age
 # process runs only main() up to the hand-over (nlsph.pipeline.runner.client), and only that counts
 
 
+#: seconds between two progress lines of a running job (:class:`_Heartbeat`)
+HEARTBEAT_S = 10.0
+
+
 class _Clock:
-    """Phases of a job: each :meth:`lap` books the time since the previous one."""
+    """Phases of a job: each :meth:`lap` books the time since the previous one;
+    ``current`` names the phase under way (for :class:`_Heartbeat`)."""
 
     def __init__(self, startup_offset: float = 0.0):
         self.t = time.perf_counter()
+        self.t0 = self.t
         self.phases = {"startup_s": startup_offset + process_age()}
+        self.current = "start-up"
 
     def resources(self) -> dict:
         """CPU seconds and peak resident memory of this process (the job's own)."""
@@ -49,10 +56,37 @@ class _Clock:
         return {"cpu_s": time.process_time(),
                 "max_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
 
-    def lap(self, phase: str) -> None:
+    def lap(self, phase: str, next_phase: str | None = None) -> None:
         now = time.perf_counter()
         self.phases[phase] = self.phases.get(phase, 0.0) + now - self.t
         self.t = now
+        if next_phase is not None:
+            self.current = next_phase
+
+
+class _Heartbeat:
+    """A daemon thread that logs, every ``period`` s, which phase a job is in and for
+    how long, so that a long job's log shows it is alive (and where it is)."""
+
+    def __init__(self, clock: _Clock, name: str, log, period: float = HEARTBEAT_S):
+        import threading
+
+        self.clock, self.name, self.log, self.period = clock, name, log, period
+        self.done = threading.Event()
+        self.thread = threading.Thread(target=self._run, name="nlsph-heartbeat", daemon=True)
+
+    def _run(self) -> None:
+        while not self.done.wait(self.period):
+            c = self.clock
+            self.log.info("job %s: %s, %.0f s in this phase, %.0f s since the job started",
+                          self.name, c.current, time.perf_counter() - c.t, time.perf_counter() - c.t0)
+
+    def __enter__(self):
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.done.set()
 
 
 def _seed_global_rngs(seed: int = 0) -> None:
@@ -86,26 +120,34 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
     """Run one job described by ``spec`` (see the module docstring); ``startup_offset``
     is start-up time spent before this process existed (a job server's client)."""
     import logging
-
-    from nlsph.pipeline.freshness import write_stamp
+    import os
 
     clock = _Clock(startup_offset)
     _seed_global_rngs()
-    role, outs = spec["role"], spec["outputs"]
     log = logging.getLogger("nlsph.pipeline.jobs")
-    log.info("job %s (%s) start", spec["rule"] + (f" [{spec['level']}]" if spec.get("level") else ""), role)
+    name = spec["rule"] + (f" [{spec['level']}]" if spec.get("level") else "")
+    log.info("job %s (%s) start", name, spec["role"])
+    period = float(os.environ.get("NLSPH_HEARTBEAT_S", HEARTBEAT_S))
+    with _Heartbeat(clock, name, log, period):
+        _execute(spec, clock, log)
+
+
+def _execute(spec: dict, clock: _Clock, log) -> None:
+    from nlsph.pipeline.freshness import write_stamp
+
+    role, outs = spec["role"], spec["outputs"]
     if role in ("run", "level", "merge"):
         write_netcdf = importlib.import_module("nlsph.pipeline.io").write_netcdf
         health = importlib.import_module("nlsph.pipeline.health")
         mod = importlib.import_module(spec["module"])
         cfg = spec["cfg"]
-        clock.lap("startup_s")
+        clock.lap("startup_s", "reading inputs")
         parts = _datasets(spec["inputs"]) if role == "merge" else None
-        clock.lap("inputs_s")
+        clock.lap("inputs_s", "loading or compiling kernels")
         warm_up = getattr(mod, "warm_up", None)
         if warm_up is not None and role != "merge":
             warm_up(cfg)                        # compiled kernels: loaded from numba's cache, or compiled
-        clock.lap("jit_s")
+        clock.lap("jit_s", "computing")
         t0 = time.perf_counter()
         if role == "run":
             ds = mod.run(cfg, *([list(spec["inputs"])] if spec["inputs"] else []))
@@ -117,7 +159,7 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
         if role == "merge":                     # the experiment's time is that of its levels
             wall = sum(float(p.attrs.get("wall_time_s", 0.0)) for p in parts)
         ds = health.check_finite(ds)
-        clock.lap("compute_s")
+        clock.lap("compute_s", "writing")
         if ds.attrs.get("health_status", "ok") != "ok":
             log.warning("%s: %s", spec["rule"], ds.attrs["health_status"])
         ds.attrs["code_hash"] = spec["code"]
@@ -128,26 +170,26 @@ def execute(spec: dict, startup_offset: float = 0.0) -> None:
         write_table = importlib.import_module("nlsph.analysis.rates").write_table
         write_html = importlib.import_module("nlsph.publish.report").write_html
         function = resolve(spec["function"])
-        clock.lap("startup_s")
+        clock.lap("startup_s", "reading inputs")
         inputs = _datasets(spec["inputs"])
-        clock.lap("inputs_s")
+        clock.lap("inputs_s", "computing")
         df = function(*inputs)
-        clock.lap("compute_s")
+        clock.lap("compute_s", "writing")
         write_table(df, outs["csv"], outs["md"], title=spec["title"])
         write_html(df, outs["html"], spec["title"])
     elif role == "figure":
         plotting = importlib.import_module("nlsph.analysis.plotting")
         plotting.use_style()
         function = resolve(spec["function"])
-        clock.lap("startup_s")
+        clock.lap("startup_s", "reading inputs")
         inputs = _datasets(spec["inputs"])
-        clock.lap("inputs_s")
+        clock.lap("inputs_s", "drawing")
         fig = function(*inputs)
         plotting.save(fig, outs["pdf"], outs["png"])     # drawing is the figure's work
         clock.lap("compute_s")
     elif role == "summary":
         function = resolve(spec["function"])
-        clock.lap("startup_s")
+        clock.lap("startup_s", "computing")
         function(list(spec["inputs"]), outs["out"], **spec.get("cfg", {}))
         clock.lap("compute_s")
     else:
@@ -176,4 +218,8 @@ def main(argv=None, startup_offset: float = 0.0) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except KeyboardInterrupt:           # Ctrl-C: one line in the job's log, no traceback
+        print("nlsph.pipeline.jobs: interrupted", file=sys.stderr, flush=True)
+        sys.exit(130)

@@ -18,13 +18,35 @@ The timer is a daemon thread, so that Snakemake's exit does not wait for it.
 
 from __future__ import annotations
 
+import sys
 import threading
 
+#: the Snakemake whose private ``JobScheduler._schedule_reevalutation`` this patch was
+#: written and measured against (pyproject.toml pins it; tests/test_jobserver.py checks it)
+TESTED_SNAKEMAKE = "9.27.1"
 
-def limit_reevaluation_timers(scheduler_cls=None) -> bool:
+
+def snakemake_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("snakemake")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+def limit_reevaluation_timers(scheduler_cls=None, installed: str | None = None) -> bool:
     """Replace ``scheduler_cls._schedule_reevalutation`` by one that keeps at most one
-    timer pending per scheduler; False (nothing changed) where the class has no such
-    method, as a Snakemake other than the pinned one may not."""
+    timer pending per scheduler; False (nothing changed, with a warning) on a Snakemake
+    other than :data:`TESTED_SNAKEMAKE` (``installed``: its version, default the
+    installed one), whose private method may do something else, or where the class has
+    no such method."""
+    installed = snakemake_version() if installed is None else installed
+    if installed != TESTED_SNAKEMAKE:
+        print(f"nlsph: warning: Snakemake {installed} is not the tested {TESTED_SNAKEMAKE}: the "
+              "scheduler patch (nlsph.pipeline.runner.patches) is skipped; runs are correct, "
+              "the scheduler may only cost more CPU", file=sys.stderr, flush=True)
+        return False
     if scheduler_cls is None:
         from snakemake.scheduling.job_scheduler import JobScheduler as scheduler_cls
     if not hasattr(scheduler_cls, "_schedule_reevalutation"):
