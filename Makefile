@@ -21,6 +21,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 figures: $(STAMP)  ## bring results/ and figures/ up to date for CONFIG (default: the paper sizes)
+	$(BIN)/python -m nlsph.pipeline.config $(CONFIG)   # its errors name file and line (Snakemake's do not)
 	$(BIN)/snakemake -j$(CORES) --configfile $(CONFIG)
 
 quick: $(STAMP)  ## the quick config into build/quick (seconds; what the tests run)

@@ -304,3 +304,127 @@ def test_request_round_trip():
     assert struct.unpack("!I", msg[:4])[0] == len(msg) - 4
     req = jobclient.decode_request(msg[4:])
     assert req == {"argv": argv, "env": env, "cwd": "/tmp/dir with space", "client_start": 0.125}
+
+
+# ----------------------------------------------------------------------------- faults
+def _wait_for(pred, timeout=30.0, step=0.05):
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        if pred():
+            return True
+        time.sleep(step)
+    return False
+
+
+def _dead(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    try:                                  # a zombie is dead too
+        return Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()[0] == "Z"
+    except OSError:
+        return True
+
+
+RUN_SERVER = r'''
+import sys
+from nlsph.pipeline.runner import server
+path = server.start(sys.argv[1], sys.argv[2], sys.argv[3], idle=60)
+print(path, flush=True)
+sys.stdin.readline()
+server.stop(path)
+'''
+
+
+def test_two_runs_in_one_directory_have_their_own_servers(tmp_path):
+    # two Snakemake runs in one directory (disjoint targets): each has its server; the
+    # end of the shorter one stops its own, and the other's jobs go on being served
+    (tmp_path / "helper_mod.py").write_text(HELPER)
+    pythonpath = f"{REPO / 'src'}{os.pathsep}{tmp_path}"
+    env = dict(os.environ, PYTHONPATH=pythonpath)
+    runs = [subprocess.Popen([sys.executable, "-c", RUN_SERVER, str(tmp_path), pythonpath,
+                              str(tmp_path / f"server{i}.log")], stdin=subprocess.PIPE,
+                             stdout=subprocess.PIPE, text=True, env=env) for i in (0, 1)]
+    try:
+        paths = [r.stdout.readline().strip() for r in runs]
+        assert paths[0] != paths[1] and all(os.path.exists(p) for p in paths)
+        long_job = run_job(tmp_path, paths[0], pythonpath, "sleepy", "long.txt")
+        assert _wait_for(lambda: (tmp_path / "long.txt.started").exists())
+        runs[1].communicate("\n", timeout=30)                      # the shorter run ends
+        assert _wait_for(lambda: not os.path.exists(paths[1]))
+        assert os.path.exists(paths[0]) and long_job.poll() is None  # the other's job runs on
+        job = run_job(tmp_path, paths[0], pythonpath, "ok", "after.txt")
+        assert job.wait(30) == 0
+        assert (tmp_path / "after.txt.json").exists()
+        long_job.terminate()
+        long_job.wait(10)
+    finally:
+        for r in runs:
+            if r.poll() is None:
+                r.communicate("\n", timeout=30)
+
+
+def test_sigkill_of_the_server_kills_its_jobs_and_leaves_no_stale_socket(server):
+    tmp_path, path, pythonpath = server
+    proc = run_job(tmp_path, path, pythonpath, "sleepy", "k.txt")
+    started = tmp_path / "k.txt.started"
+    assert _wait_for(lambda: started.exists() and started.read_text())
+    child = int(started.read_text())
+    server_pid = int(Path(f"{path}.pid").read_text())
+    os.kill(server_pid, signal.SIGKILL)
+    assert _wait_for(lambda: _dead(child), 10), "the served job outlived its server"
+    assert proc.wait(10) != 0
+    assert "the job server closed the connection" in (tmp_path / "k.txt.log").read_text()
+    assert not (tmp_path / "k.txt").exists() and not (tmp_path / "k.txt.json").exists()
+    # the killed server could not remove its socket and pid file: the next start does
+    assert os.path.exists(path)
+    removed = jobserver.remove_stale_sockets(os.path.dirname(path))
+    assert path in removed and f"{path}.pid" in removed
+    assert not os.path.exists(path) and not os.path.exists(f"{path}.pid")
+
+
+def test_a_missing_runtime_directory_falls_back_visibly(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("XDG_RUNTIME_DIR", str(tmp_path / "gone"))
+    path = jobserver.socket_path(str(tmp_path), "x")
+    assert os.path.dirname(path) == "/tmp"
+    assert f"XDG_RUNTIME_DIR={tmp_path / 'gone'} is not a writable directory" in capsys.readouterr().err
+    monkeypatch.setenv("XDG_RUNTIME_DIR", str(tmp_path))
+    assert os.path.dirname(jobserver.socket_path(str(tmp_path), "x")) == str(tmp_path)
+    assert capsys.readouterr().err == ""
+
+
+def test_a_server_that_dies_at_start_is_reported_at_once(tmp_path, monkeypatch, capsys):
+    # a server that cannot start (here: its socket path is longer than a Unix socket
+    # allows) is named in a warning at once, not after the 30-s wait for its socket
+    deep = tmp_path / ("d" * 120)
+    deep.mkdir()
+    monkeypatch.setenv("XDG_RUNTIME_DIR", str(deep))
+    t0 = time.monotonic()
+    assert jobserver.start(str(tmp_path), str(REPO / "src"), str(tmp_path / "s.log"), idle=5) is None
+    assert time.monotonic() - t0 < 20
+    assert "the job server exited with status" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("served", [False, True])
+def test_ctrl_c_of_a_job_leaves_no_traceback_in_its_log(server, served):
+    tmp_path, path, pythonpath = server
+    name = f"int{int(served)}.txt"
+    proc = run_job(tmp_path, path if served else "0", pythonpath, "sleepy", name)
+    assert _wait_for(lambda: (tmp_path / f"{name}.started").exists())
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(10) == 130
+    log = (tmp_path / f"{name}.log").read_text()
+    assert "interrupted" in log and "Traceback" not in log and "KeyboardInterrupt" not in log
+
+
+def test_a_long_job_logs_its_phase_every_period(server):
+    tmp_path, path, pythonpath = server
+    proc = run_job(tmp_path, path, pythonpath, "sleepy", "hb.txt", NLSPH_HEARTBEAT_S="0.3")
+    assert _wait_for(lambda: (tmp_path / "hb.txt.started").exists())
+    time.sleep(1.5)
+    proc.terminate()
+    proc.wait(10)
+    beats = [line for line in (tmp_path / "hb.txt.log").read_text().splitlines()
+             if "job hb.txt: computing" in line]
+    assert len(beats) >= 3, beats

@@ -18,6 +18,11 @@ import yaml
 # (estimated at parse time); raise it explicitly to run a larger job on purpose.
 LIMITS_DEFAULT = {"max_mem_gib": 16.0, "max_runtime_min": 240.0}
 
+#: a config file larger than this is refused before it is parsed (bytes)
+MAX_CONFIG_BYTES = 1 << 20
+#: ... and one whose document expands (aliases included) to more nodes than this
+MAX_CONFIG_NODES = 200_000
+
 # libyaml's loader when PyYAML has it: the same documents, read 6x faster at each parse
 _YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
@@ -89,18 +94,107 @@ def non_finite(obj, path=()) -> list[str]:
     return []
 
 
+def read_config_file(path) -> dict:
+    """One config file as a mapping, refused with a clear error (file, line) before any
+    work when it is too large (:data:`MAX_CONFIG_BYTES`, checked before parsing), not
+    UTF-8, not valid YAML (a tab in the indentation, a syntax error) or when its aliases
+    expand it beyond :data:`MAX_CONFIG_NODES` nodes (a "YAML bomb")."""
+    path = Path(path)
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise ConfigError(f"config file {path}: cannot be read ({exc.strerror or exc})") from None
+    if size > MAX_CONFIG_BYTES:
+        raise ConfigError(f"config file {path}: {size} bytes; a configuration larger than "
+                          f"{MAX_CONFIG_BYTES // (1 << 20)} MB is refused before parsing")
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise ConfigError(f"config file {path}, line {line}, column {col}: not UTF-8 "
+                          f"(byte 0x{raw[exc.start]:02x})") from None
+    try:
+        node = yaml.compose(text, Loader=_YAML_LOADER)
+        n = _expanded_nodes(node)
+        if n > MAX_CONFIG_NODES:
+            raise ConfigError(f"config file {path}: expands to {n} YAML nodes (aliases included); "
+                              f"more than {MAX_CONFIG_NODES} are refused")
+        data = yaml.load(text, Loader=_YAML_LOADER)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f", line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        what = " ".join(str(x) for x in (exc.context, exc.problem) if x)
+        if mark is not None and "\t" in (text.splitlines()[mark.line:mark.line + 1] or [""])[0][:mark.column + 1]:
+            what += " (a tab: YAML is indented with spaces)"
+        raise ConfigError(f"config file {path}{where}: invalid YAML: {what}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"config file {path}: invalid YAML: {exc}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file {path} must hold a mapping of chapter blocks")
+    return data
+
+
+def _expanded_nodes(node) -> int:
+    """Nodes of a composed YAML document with every alias expanded (memoized: a shared
+    node is counted once per reference without being walked again)."""
+    memo: dict[int, int] = {}
+
+    def count(n) -> int:
+        if n is None:
+            return 0
+        key = id(n)
+        if key in memo:
+            return memo[key]
+        memo[key] = 1                              # a recursive alias counts once
+        if isinstance(n, yaml.SequenceNode):
+            total = 1 + sum(count(c) for c in n.value)
+        elif isinstance(n, yaml.MappingNode):
+            total = 1 + sum(count(k) + count(v) for k, v in n.value)
+        else:
+            total = 1
+        memo[key] = total
+        return total
+
+    return count(node)
+
+
 def load_config(configfiles, overrides: dict, default: Path) -> dict:
     """The whole configuration: the ``--configfile`` files if any were given (no
     fallback to the paper file), else ``default``; ``--config`` overrides on top."""
     files = [Path(f) for f in configfiles] or [Path(default)]
     cfg: dict = {}
     for f in files:
-        data = yaml.load(Path(f).read_text(), Loader=_YAML_LOADER) or {}
-        if not isinstance(data, dict):
-            raise ConfigError(f"config file {f} must hold a mapping of chapter blocks")
-        _deep_update(cfg, data)
+        _deep_update(cfg, read_config_file(f))
     _deep_update(cfg, copy.deepcopy(overrides))
     return cfg
+
+
+def duplicates(obj, path=()) -> list[tuple[str, object]]:
+    """(dotted key, value) of every list of plain values (numbers, strings) in ``obj``
+    that holds a value twice: levels, parameters and labels of a configuration are
+    sets, and a repeated level would be computed twice and fitted as two points."""
+    out = []
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            out += duplicates(v, (*path, k))
+    elif isinstance(obj, list):
+        plain = [v for v in obj if isinstance(v, (int, float, str)) and not isinstance(v, bool)]
+        if len(plain) == len(obj):
+            seen = set()
+            for v in plain:
+                key = float(v) if isinstance(v, (int, float)) else v
+                if key in seen:
+                    out.append((_key(path), v))
+                    break
+                seen.add(key)
+        else:
+            for i, v in enumerate(obj):
+                out += duplicates(v, (*path, i))
+    return out
 
 
 def _deep_update(base: dict, new: dict) -> None:
@@ -125,6 +219,11 @@ def validate_config(config: dict, chapters: dict, schemas: Path) -> dict:
     if bad:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(
             f"config key {k}: NaN and infinity are not accepted (rule {_rule_of(k)})" for k in bad))
+    dup = duplicates(config)
+    if dup:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(
+            f"config key {k}: the value {v!r} appears twice; the entries must be distinct "
+            f"(rule {_rule_of(k)})" for k, v in dup))
     limits = {**LIMITS_DEFAULT, **(config.get("limits") or {})}
     for k, v in limits.items():
         if k not in LIMITS_DEFAULT or not isinstance(v, (int, float)) or v <= 0:
@@ -161,3 +260,26 @@ def check_resources(jobs, limits: dict) -> None:
 def _rule_of(key: str) -> str:
     parts = key.split(".")
     return parts[1].split("[")[0] if len(parts) > 1 else parts[0]
+
+
+def main(argv=None) -> int:
+    """``python -m nlsph.pipeline.config FILE...``: read and validate a configuration
+    (the files together, as ``--configfile`` would), before Snakemake reads it; exit
+    status 2 with the error (file, line, key, rule) if it is refused."""
+    import sys
+
+    from nlsph.pipeline.registry import chapters
+
+    files = sys.argv[1:] if argv is None else argv
+    schemas = Path(__file__).resolve().parents[3] / "workflow" / "schemas"
+    try:
+        cfg = load_config(files, {}, schemas.parent.parent / "config" / "config.yaml")
+        validate_config(cfg, chapters(), schemas)
+    except ConfigError as exc:
+        print(exc, file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -14,7 +14,8 @@ output):
   killed before its stamp): the outputs are dated to the epoch, older than any input,
   so Snakemake reruns the job and whatever reads its outputs.
 
-Only modification times change; contents are never touched.
+Only modification times change, and only where their order is wrong; contents are
+never touched.
 """
 
 from __future__ import annotations
@@ -54,26 +55,63 @@ def is_fresh(job) -> bool:
     return True
 
 
-def reconcile(jobs) -> dict[str, list[str]]:
+def reconcile(jobs, warn=None) -> dict[str, list[str]]:
     """Date each job's outputs by its freshness (see the module docstring).
 
-    Returns {"fresh": [rules], "stale": [rules]} (level jobs as ``rule[level]``).
+    Only files whose modification time is in the wrong order are re-dated: a fresh
+    job's products (outputs, stamp, log, benchmark) when one is not newer than every
+    input and source, a stale job's outputs when one is not already at the epoch. So
+    on an up-to-date tree nothing is touched, and a parse (``snakemake -n`` too)
+    changes no file.  A file whose date cannot be changed (a read-only tree) is named
+    in a warning (``warn``, default: stderr) and left as it is.
+
+    Returns {"fresh": [rules], "stale": [rules], "redated": [files], "unwritable":
+    [files]} (level jobs as ``rule[level]``).
     """
+    import sys
+
+    if warn is None:
+        def warn(msg):
+            print(f"nlsph: warning: {msg}", file=sys.stderr, flush=True)
     now = time.time()
-    report = {"fresh": [], "stale": []}
+    report = {"fresh": [], "stale": [], "redated": [], "unwritable": []}
+    mtimes: dict[str, float | None] = {}
+
+    def mtime(f):
+        if f not in mtimes:
+            try:
+                mtimes[f] = os.stat(f).st_mtime
+            except OSError:
+                mtimes[f] = None
+        return mtimes[f]
+
+    def redate(f, t):
+        try:
+            os.utime(f, (t, t))
+            mtimes[f] = t
+            report["redated"].append(f)
+        except OSError as exc:
+            report["unwritable"].append(f)
+            warn(f"cannot set the modification time of {f} ({exc.strerror or exc}); "
+                 "Snakemake may misjudge whether it is up to date")
+
     for depth, job in enumerate(jobs):               # producers come first
         files = [*job.outputs.values(), job.stamp_file]
         name = job.rule + (f"[{job.level}]" if job.level else "")
         if is_fresh(job):
-            t = now + 1e-3 * depth                   # newer than every input and producer
             # Snakemake dates a job by its oldest product, log and benchmark files included
-            for f in [*files, job.log, job.benchmark]:
-                if os.path.exists(f):
-                    os.utime(f, (t, t))
+            products = [f for f in [*files, job.log, job.benchmark] if mtime(f) is not None]
+            newest_in = max([m for m in map(mtime, [*job.inputs, *job.sources]) if m is not None],
+                            default=0.0)
+            if products and min(mtime(f) for f in products) <= newest_in:
+                t = max(now, newest_in) + 1e-3 * (depth + 1)   # newer than every input and producer
+                for f in products:
+                    redate(f, t)
             report["fresh"].append(name)
         else:
             for f in files:
-                if os.path.exists(f):
-                    os.utime(f, (1, 1))   # 1 s, not 0: Snakemake skips its check for mtime 0
+                m = mtime(f)
+                if m is not None and m != 1:
+                    redate(f, 1)   # 1 s, not 0: Snakemake skips its check for mtime 0
             report["stale"].append(name)
     return report

@@ -11,6 +11,7 @@ ACDD-1.3 global attributes next to this project's provenance attributes, and a
 from __future__ import annotations
 
 import datetime as _dt
+import errno
 import importlib.metadata as _md
 import json
 import os
@@ -288,6 +289,9 @@ def remove_stale_tmp(root, *, min_age_s: float = 600.0) -> list[Path]:
                 removed.append(path)
         except FileNotFoundError:
             continue
+        except OSError as exc:           # a read-only tree: named, and left as it is
+            print(f"nlsph: warning: cannot remove the stale temporary file {path} "
+                  f"({exc.strerror or exc})", file=sys.stderr, flush=True)
     return removed
 
 
@@ -308,9 +312,24 @@ def atomic_write(path):
         yield tmp
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
+        full = isinstance(exc, Exception) and _disk_full(exc, path.parent)
         Path(tmp).unlink(missing_ok=True)
+        if full:      # netCDF/HDF5 says only "NetCDF: HDF error"
+            raise OSError(errno.ENOSPC, f"no space left on device while writing {path}", str(path)) from exc
         raise
+
+
+def _disk_full(exc: BaseException, folder: Path) -> bool:
+    """Whether a failed write failed for want of space: ENOSPC, or (libraries that hide
+    the errno, such as HDF5) less than 1 MiB left where it wrote."""
+    if getattr(exc, "errno", None) == errno.ENOSPC:
+        return True
+    try:
+        st = os.statvfs(folder)
+    except OSError:
+        return False
+    return st.f_bavail * st.f_frsize < (1 << 20)
 
 
 def _host() -> str:

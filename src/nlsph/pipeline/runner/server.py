@@ -67,17 +67,55 @@ STYLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "an
 _MAX_MSG = 1 << 22
 
 
-def socket_path(cwd: str | None = None, pythonpath: str | None = None) -> str:
-    """The socket of the server for this interpreter, ``PYTHONPATH`` and directory.
+def runtime_dir(warn=True) -> str:
+    """Where sockets go: ``$XDG_RUNTIME_DIR`` if it is a writable directory, else
+    ``/tmp`` (with a warning when ``XDG_RUNTIME_DIR`` is set but unusable)."""
+    base = os.environ.get("XDG_RUNTIME_DIR")
+    if base and os.path.isdir(base) and os.access(base, os.W_OK | os.X_OK):
+        return base
+    if base and warn:
+        print(f"nlsph: warning: XDG_RUNTIME_DIR={base} is not a writable directory; "
+              "the job server's socket goes to /tmp instead", file=sys.stderr, flush=True)
+    return "/tmp"
 
-    Under ``$XDG_RUNTIME_DIR`` or ``/tmp`` (a Unix socket path must be short), named by
-    a hash of what a job's imports depend on.
+
+def socket_path(cwd: str | None = None, pythonpath: str | None = None, run: int | None = None) -> str:
+    """The socket of the server for this interpreter, ``PYTHONPATH``, directory and run.
+
+    Under ``$XDG_RUNTIME_DIR`` or ``/tmp`` (:func:`runtime_dir`; a Unix socket path must
+    be short), named by a hash of what a job's imports depend on and of the Snakemake
+    run (``run``: its pid, default this process'), so that two runs in one directory
+    (Snakemake's lock allows disjoint targets) never share, or stop, each other's server.
     """
     cwd = os.path.realpath(cwd or os.getcwd())
     pythonpath = os.environ.get("PYTHONPATH", "") if pythonpath is None else pythonpath
+    run = os.getpid() if run is None else run
     key = hashlib.sha256("\0".join((sys.executable, pythonpath, cwd)).encode()).hexdigest()[:16]
-    base = os.environ.get("XDG_RUNTIME_DIR") or "/tmp"
-    return os.path.join(base, f"nlsph-jobs-{os.getuid()}-{key}.sock")
+    return os.path.join(runtime_dir(), f"nlsph-jobs-{os.getuid()}-{key}-{run}.sock")
+
+
+def remove_stale_sockets(base: str | None = None) -> list[str]:
+    """Delete this user's server sockets and pid files whose server is gone (one that
+    was killed cannot remove its own); the paths deleted."""
+    import glob
+
+    base = base or runtime_dir(warn=False)
+    removed = []
+    for pidfile in glob.glob(os.path.join(base, f"nlsph-jobs-{os.getuid()}-*.sock.pid")):
+        try:
+            with open(pidfile) as fh:
+                pid = int(fh.read().strip() or 0)
+        except (OSError, ValueError):
+            pid = 0
+        if pid and _alive(pid) and not _zombie(pid):
+            continue
+        for f in (pidfile[: -len(".pid")], pidfile):
+            try:
+                os.unlink(f)
+                removed.append(f)
+            except OSError:
+                pass
+    return removed
 
 
 # ----------------------------------------------------------------------------- server
@@ -95,10 +133,25 @@ def _recv(conn) -> tuple[dict, list[int]]:
     return decode_request(body), list(fds)
 
 
-def _child(req: dict, fds: list[int], closing, closing_fds=()) -> None:
+def _die_with_parent(parent: int | None) -> None:
+    """Ask the kernel to SIGKILL this process when its parent (the server) dies, even by
+    SIGKILL (Linux ``prctl(PR_SET_PDEATHSIG)``); exit now if it already has."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)       # PR_SET_PDEATHSIG = 1
+    except (OSError, AttributeError):
+        pass
+    if parent is not None and os.getppid() != parent:
+        os._exit(1)
+
+
+def _child(req: dict, fds: list[int], closing, closing_fds=(), server_pid: int | None = None) -> None:
     """In the forked child: become the job's process and run it (never returns)."""
     code = 1
     try:
+        _die_with_parent(server_pid)
         for s in closing:
             s.close()
         for fd in closing_fds:
@@ -329,9 +382,10 @@ def serve(path: str, parent: int, idle: float = 600.0, wait: bool = False) -> No
                         _deferred(pending, t0)
                     # the job's start-up until the fork: the client's, and its waits here
                     req["client_age_s"] = max(0.0, time.monotonic() - req.get("client_start", time.monotonic()))
+                    me = os.getpid()
                     pid = os.fork()
                     if pid == 0:
-                        _child(req, fds, [listener, conn, *running.values()], list(exits.values()))
+                        _child(req, fds, [listener, conn, *running.values()], list(exits.values()), me)
                     for fd in fds:
                         os.close(fd)
                     running[pid] = conn
@@ -386,6 +440,15 @@ def _kill(pid: int) -> None:
         os.kill(pid, signal.SIGTERM)
     except ProcessLookupError:
         pass
+
+
+def _zombie(pid: int) -> bool:
+    """Whether ``pid`` has exited and waits to be reaped (it serves nothing)."""
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rpartition(")")[2].split()[0] == "Z"
+    except (OSError, IndexError):
+        return False
 
 
 def _alive(pid: int) -> bool:
@@ -447,6 +510,7 @@ def start(cwd: str, pythonpath: str, log: str, idle: float = 600.0) -> str | Non
     path = socket_path(cwd, pythonpath)
     proc = _SPAWNED.pop("proc", None) if _SPAWNED.get("path") == path else None
     discard()
+    remove_stale_sockets()
     served = proc is not None and proc.poll() is None
     if served:
         try:
@@ -460,7 +524,13 @@ def start(cwd: str, pythonpath: str, log: str, idle: float = 600.0) -> str | Non
     while time.monotonic() - t0 < 30:
         if os.path.exists(path):
             return path
+        if proc.poll() is not None:      # it died: say so now, not 30 s later
+            print(f"nlsph: warning: the job server exited with status {proc.returncode} before serving "
+                  f"(see {log}); jobs start their own processes", file=sys.stderr, flush=True)
+            return None
         time.sleep(0.05)
+    print(f"nlsph: warning: the job server did not come up within 30 s (see {log}); "
+          "jobs start their own processes", file=sys.stderr, flush=True)
     return None
 
 
