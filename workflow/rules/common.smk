@@ -47,8 +47,10 @@ if workflow.is_main_process:
     else:
         _n = len(safety.missing_with_backup(JOBS))
         if _n:
-            safety.warn(f"{_n} job(s) miss outputs that a run restores from .snakemake/nlsph-backup/ "
-                        "(the dry run plans them as missing)")
+            safety.warn(
+                f"{_n} job(s) miss outputs that a run restores from .snakemake/nlsph-backup/ "
+                "(the dry run plans them as missing)"
+            )
     FRESHNESS = reconcile(JOBS)
     if RUNS_JOBS:
         safety.back_up(JOBS)
@@ -57,6 +59,8 @@ if workflow.is_main_process:
 THREAD_ENV = " ".join(f"{v}={{threads}}" for v in THREAD_VARS)
 # and NumPy's hugepage advice off unless the environment sets it (nlsph.pipeline.runner.client)
 HUGEPAGE_ENV = f"{HUGEPAGE_VAR}=${{{{{HUGEPAGE_VAR}:-{HUGEPAGE_DEFAULT}}}}}"
+
+
 # paths quoted for the shell (a checkout path may hold spaces) and braces doubled for
 # Snakemake's formatting of the command
 def _shell_path(p):
@@ -150,6 +154,29 @@ def priority(job):
     return 1 if FIRST.intersection(job.outputs.values()) else 0
 
 
+# `snakemake --list-rules` describes each rule by what it makes (the experiment module's summary
+# line, the table's title, the figure's caption, from the registries; or the summary's files)
+def _first_line(text):
+    text = " ".join((text or "").strip().split("\n\n")[0].split())
+    return text if len(text) <= 160 else text[:157] + "..."
+
+
+def rule_description(job):
+    outs = ", ".join(job.outputs.values())
+    if job.role in ("run", "level", "merge"):
+        doc = (
+            _first_line(sys.modules[job.spec["module"]].__doc__)
+            or f"experiment {job.spec['experiment']}"
+        )
+        if job.role == "level":
+            return f"one level of {job.spec['experiment']} (-> {level_pattern(job.outputs['nc'], job.level)}): {doc}"
+        return f"{doc} (-> {outs}" + (
+            ", from its levels)" if job.role == "merge" else ")"
+        )
+    what = _first_line(job.caption) or f"writes {outs}"
+    return f"{what} (-> {outs})" if job.caption else what
+
+
 RULES = defaultdict(list)
 for _job in JOBS:
     RULES[_job.rule].append(_job)
@@ -211,24 +238,6 @@ for _rule, _jobs in RULES.items():
                 job=_spec(_by),
             shell:
                 RUN + " {params.job:q} 2> {log}"
-
-
-# `snakemake --list-rules` shows what each rule makes: the experiment module's summary
-# line, the table's title, the figure's caption (the registries'), or the summary's files
-def _first_line(text):
-    text = " ".join((text or "").strip().split("\n\n")[0].split())
-    return text if len(text) <= 160 else text[:157] + "..."
-
-
-def rule_description(job):
-    outs = ", ".join(job.outputs.values())
-    if job.role in ("run", "level", "merge"):
-        doc = _first_line(sys.modules[job.spec["module"]].__doc__) or f"experiment {job.spec['experiment']}"
-        if job.role == "level":
-            return f"one level of {job.spec['experiment']} (-> {level_pattern(job.outputs['nc'], job.level)}): {doc}"
-        return f"{doc} (-> {outs}" + (", from its levels)" if job.role == "merge" else ")")
-    what = _first_line(job.caption) or f"writes {outs}"
-    return f"{what} (-> {outs})" if job.caption else what
 
 
 for _rule, _jobs in RULES.items():
