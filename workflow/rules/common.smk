@@ -53,6 +53,7 @@ if workflow.is_main_process:
             )
     FRESHNESS = reconcile(JOBS)
     if RUNS_JOBS:
+        safety.unmark_fresh(JOBS, FRESHNESS["fresh"])
         safety.back_up(JOBS)
 
 # jobs use the threads their rule declares, no more (BLAS, numba)

@@ -13,10 +13,10 @@ used to delete archived results that were perfectly good.  Every parse of a real
    of the restored outputs are dropped (the stamp, written last by the job, is what
    says a set is complete).
 2. :func:`back_up`: every job whose outputs and stamp all exist has them linked (hard
-   links: no copy, no space) into ``.snakemake/nlsph-backup/<same path>``; the job's
-   log and benchmark are copied (a shell redirection rewrites a log in place).  A job
-   writes its outputs to new files (:func:`nlsph.pipeline.io.atomic_write`), so a rerun
-   never changes a linked backup.  The backup is refreshed again when the run ends.
+   links: no copy, no space) into ``.snakemake/nlsph-backup/<same path>``.  Results,
+   figures and stamps are written to new files (:func:`nlsph.pipeline.io.atomic_write`),
+   so a rerun never changes a linked backup; what may be written in place is copied
+   (logs: a shell redirection; tables and summaries, which are small).  The backup is refreshed again when the run ends.
 
 A ``snakemake -n`` restores nothing and writes nothing; it says how many files a real
 run would restore.
@@ -34,7 +34,7 @@ from __future__ import annotations
 import os
 import shutil
 import sys
-from base64 import urlsafe_b64encode
+from base64 import urlsafe_b64decode, urlsafe_b64encode
 from pathlib import Path
 
 BACKUP = Path(".snakemake/nlsph-backup")
@@ -53,6 +53,15 @@ def _required(job) -> list[str]:
 
 def _companions(job) -> list[str]:
     return [job.log, job.benchmark]
+
+
+#: roles whose outputs are written in place (tables, summaries: pandas and plain text
+#: writes), so a hard link would share the rewrite: their files are copied (they are small)
+COPIED_ROLES = ("table", "summary")
+
+
+def _copied(job, f) -> bool:
+    return f in _companions(job) or job.role in COPIED_ROLES
 
 
 def _same(a: Path, b: Path) -> bool:
@@ -114,7 +123,7 @@ def restore(jobs, backup: Path = BACKUP) -> list[str]:
             try:
                 if os.path.lexists(f):
                     os.unlink(f)
-                _link_or_copy(src, Path(f), copy=f in _companions(job))
+                _link_or_copy(src, Path(f), copy=_copied(job, f))
                 _unmark_incomplete(f)
                 restored.append(f)
             except OSError as exc:
@@ -124,6 +133,33 @@ def restore(jobs, backup: Path = BACKUP) -> list[str]:
              f"removed (from {backup}/); freshness decides whether they rerun: "
              + ", ".join(restored[:6]) + (" ..." if len(restored) > 6 else ""))
     return restored
+
+
+def unmark_fresh(jobs, fresh_names, incomplete: Path = INCOMPLETE) -> list[str]:
+    """Drop Snakemake's "incomplete" marks of the outputs of fresh jobs.
+
+    A job killed with its Snakemake (SIGKILL) may still finish, served or not; its
+    outputs then stay marked incomplete and Snakemake would rerun it.  A fresh job's
+    stamp, written last and recording each output's SHA-256, says the set is complete.
+    """
+    if not incomplete.is_dir():
+        return []
+    marked = {}
+    for m in incomplete.iterdir():
+        try:
+            marked[urlsafe_b64decode(m.name.encode()).decode()] = m
+        except (ValueError, UnicodeDecodeError):
+            continue
+    fresh = set(fresh_names)
+    dropped = []
+    for job in jobs:
+        if job.rule + (f"[{job.level}]" if job.level else "") not in fresh:
+            continue
+        for f in _required(job):
+            if f in marked:
+                marked[f].unlink(missing_ok=True)
+                dropped.append(f)
+    return dropped
 
 
 def back_up(jobs, backup: Path = BACKUP) -> int:
@@ -138,11 +174,12 @@ def back_up(jobs, backup: Path = BACKUP) -> int:
             dst = backup / f
             if not os.path.isfile(f):
                 continue
-            companion = f in _companions(job)
+            companion = _copied(job, f)
             try:
                 if companion:
                     st, bt = os.stat(f), dst.stat() if dst.exists() else None
-                    if bt is not None and (st.st_size, st.st_mtime_ns) == (bt.st_size, bt.st_mtime_ns):
+                    if (bt is not None and (st.st_ino, st.st_dev) != (bt.st_ino, bt.st_dev)
+                            and (st.st_size, st.st_mtime_ns) == (bt.st_size, bt.st_mtime_ns)):
                         continue
                 elif _same(Path(f), dst):
                     continue
