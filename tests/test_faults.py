@@ -283,3 +283,44 @@ def test_every_archived_file_is_a_target_of_all(tmp_path):
     assert "results/ch4/levels/dirichlet_particles_2d/path-0.4.nc" in inputs
     assert "results/ch4/work_precision_ch4_2d.nc" in inputs
     assert json.dumps(sorted(expected - inputs)) == "[]"
+
+
+# ----------------------------------------------------------------------------- interrupt safety (units)
+def test_a_job_whose_outputs_were_removed_gets_its_backed_up_set_back(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    a = _job(tmp_path, "a")
+    Path(a.log).parent.mkdir(parents=True, exist_ok=True)
+    Path(a.log).write_text("old log\n")
+    assert safety.back_up([a]) == 3                          # output, stamp (linked), log (copied)
+    assert os.path.samefile(a.outputs["nc"], safety.BACKUP / a.outputs["nc"])
+    assert not os.path.samefile(a.log, safety.BACKUP / a.log)
+    assert safety.back_up([a]) == 0                          # nothing changed: nothing to do
+    # Snakemake removes a failed job's outputs and stamp; the shell truncated its log
+    os.unlink(a.outputs["nc"])
+    os.unlink(a.stamp_file)
+    Path(a.log).write_text("")
+    assert safety.missing_with_backup([a]) == [a]
+    restored = safety.restore([a])
+    assert set(restored) == {a.outputs["nc"], a.stamp_file, a.log}
+    assert Path(a.outputs["nc"]).read_text() == "a" and Path(a.log).read_text() == "old log\n"
+    assert freshness.is_fresh(a)
+    # an incomplete backup (no stamp) restores nothing: the job reruns
+    os.unlink(a.outputs["nc"])
+    os.unlink(safety.BACKUP / a.stamp_file)
+    assert safety.restore([a]) == [] and not Path(a.outputs["nc"]).exists()
+
+
+def test_stale_locks_are_cleared_only_when_every_registered_run_is_dead(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    safety.LOCKS.mkdir(parents=True)
+    lock = safety.LOCKS / "0.output.lock"
+    lock.write_text("results/x.nc\n")
+    assert safety.clear_stale_locks() == []                  # no run of ours: Snakemake's business
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    safety.register_run(dead.pid)
+    mine = safety.register_run()                             # a live run holds the lock
+    assert safety.clear_stale_locks() == [] and lock.exists()
+    mine.unlink()
+    assert safety.clear_stale_locks() == [lock] and not lock.exists()
+    assert list(safety.RUNS.iterdir()) == []
