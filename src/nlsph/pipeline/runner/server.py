@@ -23,8 +23,12 @@ What keeps this equivalent to a fresh process:
   ``NUMBA_CACHE_DIR``), working directory, ``sys.argv`` (so the files' ``history``
   names the real command) and default signal handlers; the job itself seeds the global
   random generators (``nlsph.pipeline.jobs``), so a served job draws what a fresh one draws.  If the client dies (Snakemake cancels a job), the child is killed.
-* The socket is specific to the interpreter, ``PYTHONPATH`` and working directory
-  (:func:`socket_path`), so another checkout or environment never reaches it.
+* The socket is specific to the interpreter, ``PYTHONPATH``, working directory and
+  Snakemake run (:func:`socket_path`), so another checkout, environment or run (two
+  runs in one directory) never reaches it, and the end of one run never stops another
+  run's server.  A forked job dies with its server, even one killed by SIGKILL
+  (``PR_SET_PDEATHSIG``), and the next :func:`start` removes a killed server's socket
+  and pid file (:func:`remove_stale_sockets`).
 * What the server sets up before forking is third-party state only: its imports,
   frozen (``gc.freeze``: a job's garbage collector never walks them, so their pages
   stay shared), numba's typing and target contexts (:func:`_warm_up`) and, once it
