@@ -266,7 +266,6 @@ def test_the_documented_one_figure_command_rebuilds_that_figure(tmp_path):
     assert forced == {**plain, "fig2_3": 1}
 
 
-@pytest.mark.slow
 def test_every_archived_file_is_a_target_of_all(tmp_path):
     # an archived result (a level file, a work-precision result) that goes missing is
     # rebuilt by a plain run: none is a mere intermediate

@@ -337,6 +337,7 @@ server.stop(path)
 '''
 
 
+@pytest.mark.slow
 def test_two_runs_in_one_directory_have_their_own_servers(tmp_path):
     # two Snakemake runs in one directory (disjoint targets): each has its server; the
     # end of the shorter one stops its own, and the other's jobs go on being served
@@ -394,6 +395,7 @@ def test_a_missing_runtime_directory_falls_back_visibly(tmp_path, monkeypatch, c
     assert capsys.readouterr().err == ""
 
 
+@pytest.mark.slow
 def test_a_server_that_dies_at_start_is_reported_at_once(tmp_path, monkeypatch, capsys):
     # a server that cannot start (here: its socket path is longer than a Unix socket
     # allows) is named in a warning at once, not after the 30-s wait for its socket
