@@ -31,6 +31,7 @@ lock: $(STAMP)  ## re-resolve requirements.lock, requirements-slurm.lock and wor
 	$(BIN)/python workflow/scripts/lock.py --uv build/lock-tools/bin/uv
 
 figures: $(STAMP)  ## bring results/ and figures/ up to date for CONFIG (default: the paper sizes; the whole DAG on 2 cores: {all-warm}, {all-cold} with an empty numba cache)
+	$(BIN)/python -m nlsph.pipeline.config $(CONFIG)   # its errors name file and line (Snakemake's do not)
 	$(BIN)/snakemake -j$(CORES) --configfile $(CONFIG)
 
 quick: $(STAMP)  ## the quick config into build/quick ({quick-warm}, {quick-cold} with an empty numba cache; what the tests run)
