@@ -323,3 +323,9 @@ def test_stale_locks_are_cleared_only_when_every_registered_run_is_dead(tmp_path
     mine.unlink()
     assert safety.clear_stale_locks() == [lock] and not lock.exists()
     assert list(safety.RUNS.iterdir()) == []
+
+
+def test_a_list_of_vectors_must_hold_each_vector_once_but_components_may_repeat():
+    assert cfgmod.duplicates({"ch3": {"helmholtz_3d": {"n": [[0, 0, 1], [1, 2, 2]]}}}) == []
+    assert cfgmod.duplicates({"ch3": {"helmholtz_3d": {"n": [[0, 0, 1], [0, 0, 1.0]]}}}) == [
+        ("ch3.helmholtz_3d.n", [0, 0, 1.0])]

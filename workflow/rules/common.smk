@@ -76,8 +76,13 @@ CONDA_ENV = str(REPO / "workflow" / "envs" / "nlsph.yaml")
 _deploy = getattr(workflow, "deployment_settings", None)
 USE_CONDA = _deploy is not None and DeploymentMethod.CONDA in _deploy.deployment_method
 PYTHON = "NLSPH_JOBSERVER=0 python" if USE_CONDA else _shell_path(sys.executable)
+# numba's cache: one per user unless NUMBA_CACHE_DIR says otherwise, shared by every
+# checkout (nlsph.pipeline.runner.numbacache keys it by the package path and the source's
+# hash, not by the checkout's absolute path), so a fresh clone on the same CPU loads the
+# kernels a previous checkout compiled instead of compiling them again
+NUMBA_ENV = "NUMBA_CACHE_DIR=${{NUMBA_CACHE_DIR:-${{XDG_CACHE_HOME:-${{HOME:-/tmp}}/.cache}}/nlsph/numba}}"
 RUN = (
-    f"{THREAD_ENV} {HUGEPAGE_ENV} NUMBA_CACHE_DIR=.snakemake/numba-cache PYTHONPATH={_shell_path(REPO / 'src')} "
+    f"{THREAD_ENV} {HUGEPAGE_ENV} {NUMBA_ENV} PYTHONPATH={_shell_path(REPO / 'src')} "
     f"{PYTHON} -m nlsph.pipeline.jobs"
 )
 

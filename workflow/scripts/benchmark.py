@@ -84,7 +84,7 @@ def run(name: str) -> dict:
     if fresh and work.exists():
         shutil.rmtree(work)
     work.mkdir(parents=True, exist_ok=True)
-    cache = work / ".snakemake" / "numba-cache"         # NUMBA_CACHE_DIR of the jobs (common.smk)
+    cache = work / ".snakemake" / "numba-cache"         # the jobs' NUMBA_CACHE_DIR (set below)
     warm = cache.is_dir() and any(cache.rglob("*.nbi"))
     stamps = work / "results" / "stamps"
     if stamps.exists():                         # count only this run's jobs
@@ -92,7 +92,9 @@ def run(name: str) -> dict:
     cmd = [str(SNAKEMAKE), "-s", str(REPO / "Snakefile"), "-j2", "-q", "--configfile", str(config),
            "--directory", str(work), *([] if fresh else ["--forceall"]), *targets]
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, cwd=REPO)
+    # a cache of this run's own, emptied with its directory for a fresh round (the
+    # pipeline's default is a per-user cache shared by every checkout: common.smk)
+    subprocess.run(cmd, check=True, cwd=REPO, env=dict(os.environ, NUMBA_CACHE_DIR=str(cache)))
     wall = time.perf_counter() - t0
     jt, cpu, jit, n = job_times(work / "results")
     print(f"{name}: {wall:.1f} s wall, {jt:.1f} s of job time, {jit:.1f} s of it JIT ({n} jobs)", flush=True)

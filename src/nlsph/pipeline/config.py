@@ -176,14 +176,26 @@ def load_config(configfiles, overrides: dict, default: Path) -> dict:
 def duplicates(obj, path=()) -> list[tuple[str, object]]:
     """(dotted key, value) of every list of plain values (numbers, strings) in ``obj``
     that holds a value twice: levels, parameters and labels of a configuration are
-    sets, and a repeated level would be computed twice and fitted as two points."""
+    sets, and a repeated level would be computed twice and fitted as two points.
+    A list of vectors (lists of plain values, e.g. directions ``n: [[0, 0, 1], [1, 2, 2]]``)
+    must hold each vector once; a vector's own components may repeat."""
     out = []
     if isinstance(obj, dict):
         for k, v in obj.items():
             out += duplicates(v, (*path, k))
     elif isinstance(obj, list):
         plain = [v for v in obj if isinstance(v, (int, float, str)) and not isinstance(v, bool)]
-        if len(plain) == len(obj):
+        vectors = obj and all(isinstance(v, list) and v and all(
+            isinstance(x, (int, float, str)) and not isinstance(x, bool) for x in v) for v in obj)
+        if vectors:
+            seen = set()
+            for v in obj:
+                key = tuple(float(x) if isinstance(x, (int, float)) else x for x in v)
+                if key in seen:
+                    out.append((_key(path), v))
+                    break
+                seen.add(key)
+        elif len(plain) == len(obj):
             seen = set()
             for v in plain:
                 key = float(v) if isinstance(v, (int, float)) else v
