@@ -160,7 +160,6 @@ class Claim:
 
 # ----------------------------------------------------------------------------- the ledger
 _NM_EXIST = "an existence and uniqueness statement: the Fourier solution exists mode by mode by construction"
-_TRUNC_CH2 = "truncation"        # the chapter-2 consistency experiment other work adds
 _P2D = "the continuum order measured by dirichlet_2d (proposed 2, constant 1, morris 2, capped 1, radial 2)"
 
 LEDGER: tuple[Claim, ...] = (
@@ -178,20 +177,27 @@ LEDGER: tuple[Claim, ...] = (
           pending=("weights_ch2",)),
     Claim("Lemma 1", "2.1.3", "bound",
           "The discrete Model I operator is O(h) from the continuum nonlocal one, uniformly in delta.",
-          pending=(_TRUNC_CH2,), how="truncation error of L_h^delta against L^delta over h and delta"),
+          (Series("truncation", "quantity=lemma1", 1.0, (0.8, np.inf)),),
+          how="truncation error of the scheme's operator against L^delta at the exact solution, "
+              "stationary uniform, graded and jittered particles, every path (an upper bound: "
+              "order >= 0.8 passes)", figures=("fig_truncation",)),
     Claim("Lemma 2", "2.1.3", "bound",
           "Model I is L-infinity stable, ||u^{n+1}|| <= (1 + dt||c'||)||u^n||, under dt||c||/h_min <= 1.",
           (Check("stress_cfl", "stable at every dt up to the CFL bound (Model I)",
                  "verdict.str.startswith('stable at dt/dt_bound <= 1').all()", "case.str.startswith('Model I,')"),),
-          pending=("cfl_closed_form",), how="the CFL stress test: runs at multiples of the bound",
+          how="the CFL stress test: runs at multiples of the bound; the thresholds it reports "
+              "are checked in the test suite against the closed form of one neighbour per particle "
+              "(plain upwinding: dt_crit = h/c, tests/test_ch2_stationary.py)",
           figures=("fig_stress_cfl",)),
     Claim("Lemma 3", "2.1.3", "bound",
           "The discrete Model I operator is O(max(h, delta)) from the local (cu)_x.",
-          pending=(_TRUNC_CH2,)),
+          (Series("truncation", "quantity=lemma3", 1.0, (0.8, np.inf)),), figures=("fig_truncation",)),
     Claim("Theorem 1", "2.1.3", "rate",
           "Scheme (2.5) on stationary particles: O(h + dt) to the nonlocal solution at fixed delta, "
           "and O(max(h, delta) + dt) to the local one.",
-          pending=("stationary",), how="stationary-particle runs of Model I (results/ch2/stationary*.nc)"),
+          (Series("stationary", "model=I", 1.0),),
+          how="stationary uniform, graded and jittered particles (results/ch2/stationary.nc), time-"
+              "extrapolated error so that the spatial order is fitted", figures=("fig_stationary",)),
     Claim("Theorem 2", "2.1.4", "rate",
           "Model I on moving particles, scheme (2.10): first order in h at fixed horizon and in "
           "max(h, delta) on the asymptotically compatible paths.",
@@ -208,17 +214,24 @@ LEDGER: tuple[Claim, ...] = (
           pending=("weights_ch2",)),
     Claim("Lemma 5", "2.2.3", "bound",
           "Model II consistency to the nonlocal operators: O(h) + O(h^2/delta) for A and "
-          "O(h) + O(h^3/delta^2) for D.", pending=(_TRUNC_CH2,)),
+          "O(h) + O(h^3/delta^2) for D.",
+          (Series("truncation", "quantity=lemma5_A", 1.0, (0.8, np.inf)),
+           Series("truncation", "quantity=lemma5_D", 1.0, (0.8, np.inf))), figures=("fig_truncation",)),
     Claim("Lemma 6", "2.2.3", "bound",
           "Model II is L-infinity stable under 2 dt mu/h_min <= 1.",
           (Check("stress_cfl", "stable at every dt up to the CFL bound (Model II)",
                  "verdict.str.startswith('stable at dt/dt_bound <= 1').all()", "case.str.startswith('Model II,')"),),
-          pending=("cfl_closed_form",), figures=("fig_stress_cfl",)),
+          how="the CFL stress test; its thresholds are checked in the test suite against the closed "
+              "form of one neighbour per particle (tests/test_ch2_stationary.py)",
+          figures=("fig_stress_cfl",)),
     Claim("Lemma 7", "2.2.3", "bound",
-          "Model II consistency to the local operator: O(max(h, delta)).", pending=(_TRUNC_CH2,)),
+          "Model II consistency to the local operator: O(max(h, delta)).",
+          (Series("truncation", "quantity=lemma7_A", 1.0, (0.8, np.inf)),
+           Series("truncation", "quantity=lemma7_V", 1.0, (0.8, np.inf))), figures=("fig_truncation",)),
     Claim("Theorem 4", "2.2.3", "rate",
           "Scheme (2.18) on stationary particles: O(h + h^2/delta + h^3/delta^2 + dt) to the "
-          "nonlocal solution, O(max(h, delta) + dt) to the local one.", pending=("stationary",)),
+          "nonlocal solution, O(max(h, delta) + dt) to the local one.",
+          (Series("stationary", "model=II", 1.0),), figures=("fig_stationary",)),
     Claim("Theorem 5", "2.2.4", "rate",
           "Model II on moving particles, scheme (2.21): first order in h at fixed horizon and in "
           "max(h, delta_bar) on the asymptotically compatible paths.",
@@ -296,10 +309,25 @@ LEDGER: tuple[Claim, ...] = (
                  "and potential_bound.max() <= 2 * potential_bound.min()"),)),
     Claim("Theorem 9", "3.2.2", "identity",
           "Nonlocal Helmholtz decomposition in 3D with a vector potential under the nonlocal gauge.",
-          pending=("helmholtz_3d",), how="3D Fourier reconstruction (results/ch3/*3d*.nc)"),
+          (Check("helmholtz_3d", "reconstruction, gauge, C G = 0 and D C = 0 to 1e-12 of ||u||; "
+                 "potential norms bounded uniformly in delta",
+                 "(reconstruction_error < 1e-12).all() and (gauge_residual < 1e-12).all() "
+                 "and (curl_of_gradient < 1e-12).all() and (div_of_curl < 1e-12).all() "
+                 "and potential_bound.max() <= 2 * potential_bound.min()"),
+           Series("helmholtz_3d", "", 1.0,
+                  note="the nonlocal parts and potentials against the local ones: O(delta)")),
+          how="3D half-ball symbols on the Fourier lattice of (-pi, pi)^3 (results/ch3/helmholtz_3d.nc)",
+          figures=("fig3_3d",)),
     Claim("Theorem 10", "3.2.2", "well-posedness",
           "The nonlocal div-curl system (3.17) in 3D has a unique zero-mean solution with an "
-          "L2 estimate.", pending=("div_curl_3d",), how="3D Fourier solve (results/ch3/*3d*.nc)"),
+          "L2 estimate.",
+          (Check("divcurl_3d", "the solve's residual to 1e-12 and the estimate (3.18) with a constant "
+                 "bounded uniformly in delta (max <= 1.05 min)",
+                 "(residual < 1e-12).all() and estimate_constant.max() <= 1.05 * estimate_constant.min()"),
+           Series("divcurl_3d", "", 1.0,
+                  note="the nonlocal solution against the local one: O(delta)")),
+          how="3D Fourier solve (results/ch3/divcurl_3d.nc); the best constant of (3.18) over the "
+              "lattice is measured at every delta (readings 28-29)", figures=("fig3_3d",)),
     Claim("Lemma 12", "3.2.3", "bound",
           "Nonlocal Korn inequality: E_delta(u) >= C ||G u||^2 with C independent of n and delta.",
           pending=("navier_symbols",)),
@@ -390,15 +418,19 @@ LEDGER: tuple[Claim, ...] = (
                  "(a3_column_margin_layer >= 0).all() and kernel.nunique() == 2", "method == 'proposed'"),)),
     Claim("Lemma 20", "4.2", "bound",
           "Truncation error of the proposed operator: O(delta^2) in the bulk, O(1) in the delta layer.",
-          (Series("dirichlet_1d_truncation", "method=proposed", {"region": {"bulk": 2.0, "layer": 0.0}}),),
+          (Series("dirichlet_1d_truncation", "method=proposed, region!=l2", {"region": {"bulk": 2.0, "layer": 0.0}}),),
           figures=("fig4_truncation",)),
     Claim("Theorem 12", "4.2", "convergence",
           "Under the assumptions of Proposition 8, u_delta -> u_0 in L2.",
-          pending=("dirichlet_1d_l2",),
-          how="L2 errors of the 1D proposed method (the L-infinity order 2 of Proposition 9 implies it)"),
+          (Series("dirichlet_1d", "method=proposed, norm=l2", 2.0),
+           Series("dirichlet_1d_truncation", "method=proposed, region=l2", 0.5,
+                  note="the proof's crude bound ||T_delta u||_2 = O(delta^1/2)")),
+          how="L2 errors of the proposed method (trapezoid rule on the grid, its own error estimated); "
+              "no rate is stated, the L-infinity order 2 of Proposition 9 bounds it (reading 30)",
+          figures=("fig4_error",)),
     Claim("Proposition 9", "4.2", "rate",
           "The proposed condition is second order: ||u_delta - u||_inf <= C delta^2.",
-          (Series("dirichlet_1d", "method=proposed", 2.0),), figures=("fig4_error", "fig4_profile")),
+          (Series("dirichlet_1d", "method=proposed, norm=inf", 2.0),), figures=("fig4_error", "fig4_profile")),
     Claim("Remark 5", "4.2", "qualitative",
           "Proposition 9 drops (A2s) of Theorem 12 at the price of more regularity of f.",
           reason="a remark about the hypotheses of two proofs"),
@@ -425,7 +457,7 @@ LEDGER: tuple[Claim, ...] = (
           figures=("fig4_2d_table",)),
     Claim("Morris in 2D (4.2.1)", "4.2.1", "rate",
           "Morris' method loses second order in 2D: O(1/delta) truncation at x*, only O(delta) error.",
-          (Series("dirichlet_2d", "method=morris", 1.0),
+          (Series("dirichlet_2d", "method=morris, norm=inf", 1.0),
            Check("dirichlet_2d_table", "the exact truncation error at x* stays O(1) while the thesis' "
                  "leading term grows like 1/delta",
                  "morris_truncation.abs().max() <= 2 * morris_truncation.abs().min() "
@@ -441,10 +473,16 @@ LEDGER: tuple[Claim, ...] = (
           "Morris with the SPH cap beta = min(1.5, 1 + d_ghost/d_fluid), continuum 1D and 2D.",
           (Series("dirichlet_1d", "method=morris_capped", 1.0, (0.9, 1.2)),
            Series("dirichlet_1d_truncation", "method=morris_capped",
-                  {"region": {"bulk": 2.0, "layer": -1.0}}, None),
+                  {"region": {"bulk": 2.0, "layer": -1.0, "l2": -0.5}}, None),
            Series("dirichlet_2d", "method=morris_capped", 1.0)),
           question=True, prediction="first order: the cap leaves an O(1/delta) layer truncation error",
           figures=("fig4_error", "fig4_truncation", "fig4_2d_error")),
+    Claim("Morris in 2D, L2", "4.2.1", "rate",
+          "Morris' ghost values around the 2D hole, error in L2 (the thesis argues its loss of order "
+          "in the uniform norm only).",
+          (Series("dirichlet_2d", "method=morris, norm=l2", 2.0),),
+          question=True, prediction="second order, the continuum order of Morris in the uniform norm "
+          "(dirichlet_2d)", figures=("fig4_2d_error",)),
     Claim("Radial ghost distance", "4.2.1", "rate",
           "Morris in 2D with the ghost distance to the circle instead of the tangent line.",
           (Series("dirichlet_2d", "method=morris_radial", 2.0),),
@@ -455,8 +493,9 @@ LEDGER: tuple[Claim, ...] = (
           question=True, prediction="first order, as Proposition 10 in 1D", figures=("fig4_2d_error",)),
     Claim("Truncation of the other closures", "4.2", "bound",
           "Truncation errors of constant extension and Morris in 1D, bulk and layer.",
-          (Series("dirichlet_1d_truncation", "method=constant", {"region": {"bulk": 2.0, "layer": -1.0}}),
-           Series("dirichlet_1d_truncation", "method=morris", {"region": {"bulk": 2.0, "layer": 0.0}})),
+          (Series("dirichlet_1d_truncation", "method=constant",
+                  {"region": {"bulk": 2.0, "layer": -1.0, "l2": -0.5}}),
+           Series("dirichlet_1d_truncation", "method=morris", {"region": {"bulk": 2.0, "layer": 0.0, "l2": 0.5}})),
           question=True, prediction="bulk O(delta^2); layer O(1/delta) for constant, O(1) for Morris",
           figures=("fig4_truncation",)),
     Claim("Particles 1D, uniform", "4.2", "rate",
