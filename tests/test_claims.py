@@ -135,11 +135,12 @@ def test_outcomes_against_the_archive(archive):
     for cid in ("Proposition 3", "Proposition 6"):
         row = _claim(df, cid)
         assert row["kind"] == "convergence" and row["outcome"] == "holds" and "measured order" in row["reason"]
-    for cid in ("Proposition 2", "Proposition 5", "Lemma 18"):
+    for cid in ("Proposition 2", "Proposition 5", "Lemma 21", "Remark 5"):
         assert _claim(df, cid)["outcome"] == "not measurable", cid
+    # the results measured by the stationary-particle, truncation, 3D and L2 experiments
     for cid in ("Theorem 1", "Theorem 4", "Theorem 9", "Theorem 10", "Theorem 12", "Lemma 1", "Lemma 3",
-                "Lemma 5", "Lemma 7"):
-        assert _claim(df, cid)["outcome"] == "not yet measured", cid
+                "Lemma 5", "Lemma 7", "Lemma 2", "Lemma 6", "Lemma 18"):
+        assert _claim(df, cid)["outcome"] == "holds", cid
     # questions beyond the thesis never carry a thesis outcome
     q = df[df["beyond_thesis"]]
     assert not set(q["outcome"]) & {"holds", "holds, sharper than stated", "refuted"}
@@ -216,7 +217,5 @@ def test_no_issue_in_results():
     assert hits == []
 
 
-@pytest.mark.xfail(strict=False, reason="README.md is being rewritten (a short page plus docs/<chapter>.md); "
-                                        "the rewrite purges the word")
-def test_no_issue_in_readme():
-    assert _hits([REPO / "README.md"]) == []
+def test_no_issue_in_readme_or_docs():
+    assert _hits([REPO / "README.md", *sorted((REPO / "docs").glob("*.md"))]) == []

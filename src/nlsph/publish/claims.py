@@ -393,7 +393,10 @@ LEDGER: tuple[Claim, ...] = (
     Claim("Lemma 18", "4.2", "well-posedness",
           "Under (A1) there is a radial, monotone kernel rho below the symmetrised kernel with a "
           "finite positive second moment.",
-          reason="an existence statement used inside the proof of Proposition 8"),
+          (Check("dirichlet_1d_hypotheses", "the proof's rho lies below the symmetrised kernel on a grid of "
+                 "pairs, and its second moment is the closed form (5/2 - 3 ln 2 constant, 16/81 linear)",
+                 "lemma18_ok.astype(bool).all() and (lemma18_margin >= 0).all()", "method == 'proposed'"),),
+          how="the construction of the proof, evaluated (an existence statement: the example is checked)"),
     Claim("(A2s)", "4.2", "assumption",
           "The set where w_delta - b_delta chi >= 0 is at least as large as where it is <= 0.",
           (Check("dirichlet_1d_hypotheses", "holds in the continuum and on the discrete operator",
@@ -1011,16 +1014,49 @@ def claims_markdown(df: pd.DataFrame, prefix: str = "", title: bool = True) -> s
 
 
 def readme_block(results) -> str:
-    """The README block ``claims``: counts, then one row per claim (outcome first)."""
-    df = _load(Path(results))
-    lines = [outcome_counts(df) + ".", "",
-             "| outcome | result | statement | measured | evidence |", "|---|---|---|---|---|"]
+    """The README block ``claims``: counts, then one short row per claim (outcome first):
+    the orders its series reach on the finest levels, or what its checks found, and its
+    first figure.  The statements, measurements and reasons are in ``results/claims.md``."""
+    import pandas as pd
+
+    results = Path(results)
+    df = _load(results)
+    path = results / "claims_series.csv"
+    series = pd.read_csv(path, keep_default_na=False) if path.exists() else None
+    lines = [outcome_counts(df) + ". Statements, measurements and reasons: "
+             "[`results/claims.md`](results/claims.md); a question beyond the thesis is marked †.", "",
+             "| outcome | result | measured (finest levels) | figure |", "|---|---|---|---|"]
     for _, r in df.iterrows():
-        result = f"{r['id']} ({r['section']})" + (", beyond the thesis" if r["beyond_thesis"] else "")
-        measured = _measured(r)
+        result = f"{r['id']} ({r['section']})" + (" †" if r["beyond_thesis"] else "")
+        figs = [f for f in str(r["figures"]).split() if f]
+        fig = f"[{figs[0].removeprefix('fig_')}](figures/{figs[0]}.png)" if figs else "-"
         lines.append("| " + " | ".join(_cell(v) for v in (
-            f"**{r['outcome']}**", result, r["statement"], measured, _links(r, ""))) + " |")
+            f"**{r['outcome']}**", result, _short_measure(r, series), fig)) + " |")
     return "\n".join(lines) + "\n"
+
+
+def _short_measure(r, series) -> str:
+    """Order range (finest-level fit) of a claim's own series and the count of its checks."""
+    parts = []
+    if series is not None:
+        own = series[(series["claim"] == r["id"]) & series["owner"].astype(str).isin(["True", "true", "1"])]
+        fin = pd_numeric(own["order_finest"]) if len(own) else None
+        if fin is not None and len(fin.dropna()):
+            lo, hi = fin.min(), fin.max()
+            parts.append(f"order {lo:.2f}" if abs(hi - lo) < 5e-3 else f"order {lo:.2f} to {hi:.2f}")
+    if not parts:
+        m = str(r["measured"])
+        if r["outcome"] in ("not measurable", "not yet measured") or m in ("", "-"):
+            return "-"
+        parts.append("checks: " + ("hold" if r["outcome"] in ("holds", "holds, sharper than stated",
+                                                               "as predicted") else str(r["outcome"])))
+    return "; ".join(parts)
+
+
+def pd_numeric(col):
+    import pandas as pd
+
+    return pd.to_numeric(col, errors="coerce")
 
 
 def _measured(r) -> str:
