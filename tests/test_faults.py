@@ -104,7 +104,7 @@ def _job(tmp, name, inputs=()):
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     Path(out).write_text(name)
     job = Job(rule=name, role="run", block="b", outputs={"nc": out}, inputs=list(inputs),
-              log=f"results/logs/{name}.log", benchmark=f"results/benchmarks/{name}.tsv", spec={},
+              log=f"results/benchmarks/logs/{name}.log", benchmark=f"results/benchmarks/{name}.tsv", spec={},
               stamp=f"s-{name}")
     freshness.write_stamp(job.stamp_file, job.stamp, [out])
     return job
@@ -190,7 +190,7 @@ import sys, numpy as np, xarray as xr
 from nlsph.pipeline.io import write_netcdf
 ds = xr.Dataset({"error": (("x",), np.random.default_rng(0).random(200000), {"long_name": "an error", "units": "1"})},
                 coords={"x": ("x", np.arange(200000.0), {"long_name": "position", "units": "1"})})
-write_netcdf(ds, sys.argv[1] + "/r.nc", experiment="t", cfg={}, wall_time=0.0)
+write_netcdf(ds, sys.argv[1] + "/r.nc", experiment="t", cfg={})
 '''
 
 

@@ -35,7 +35,7 @@ TINY = {
     },
 }
 #: the longest job of TINY: the one interrupted
-TARGET_LOG = "results/logs/dirichlet_2d/proposed-0.05.log"
+TARGET_LOG = "results/benchmarks/logs/dirichlet_2d/proposed-0.05.log"
 TARGET_STAMP = "results/stamps/dirichlet_2d_level/proposed-0.05.json"
 #: one file of each kind of job, with its stamp
 KINDS = {
@@ -128,7 +128,7 @@ def assert_clean(root, reference, plain_run=None):
             line for line in text.splitlines() if line.startswith(("rule ", "    reason", "nlsph")))
     assert planned_jobs(sm(root, "-n").stdout) == {}
     assert archive(root) == reference
-    for log in (root / "results/logs").rglob("*.log"):
+    for log in (root / "results/benchmarks/logs").rglob("*.log"):
         text = log.read_text()
         assert "Traceback" not in text and "KeyboardInterrupt" not in text, log
 
