@@ -245,6 +245,13 @@ def _figures_drawn_in(module: str) -> set[str]:
     return out
 
 
+def _tables_built_in(module: str) -> set[str]:
+    """The table rules whose function lives in ``module`` (a file under src/nlsph/)."""
+    name = "nlsph." + module.removesuffix(".py").replace("/", ".")
+    return {f"table_{t.name}" for ch in chapters().values() for e in ch.experiments for t in e.tables
+            if t.function.partition(":")[0] == name}
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("module,expected", [
     # a figure-only module: its figures, no experiment
@@ -259,9 +266,7 @@ def _figures_drawn_in(module: str) -> set[str]:
     ("ch3/experiments/navier_steady.py", {"navier_steady", "table_navier_steady", "fig3_navier",
                                           "benchmark_ch3", "summary", "claims", "manifest"}),
     # a table module shared by the chapter-3 tables
-    ("ch3/tables.py", {f"table_{n}" for n in ("symbol_bounds", "stokes_steady", "stokes_unsteady", "helmholtz",
-                                              "navier_steady", "navier_dynamic", "lemma15_kernel",
-                                              "spectral_modes")} | {"summary", "claims"}),
+    ("ch3/tables.py", _tables_built_in("ch3/tables.py") | {"summary", "claims"}),
 ])
 def test_edit_reruns_exactly_the_jobs_that_import_it(quick_run, module, expected):
     with edited(quick_run / "src/nlsph" / module):
