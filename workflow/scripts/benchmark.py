@@ -87,8 +87,10 @@ def run(name: str) -> dict:
     cache = work / ".snakemake" / "numba-cache"         # the jobs' NUMBA_CACHE_DIR (set below)
     warm = cache.is_dir() and any(cache.rglob("*.nbi"))
     stamps = work / "results" / "stamps"
-    if stamps.exists():                         # count only this run's jobs
-        shutil.rmtree(stamps)
+    if stamps.exists():                         # count only this run's jobs: every job reruns,
+        shutil.rmtree(stamps)                   # and the timing files are this run's alone
+    for js in (work / "results" / "benchmarks").rglob("*.json"):
+        js.unlink()
     cmd = [str(SNAKEMAKE), "-s", str(REPO / "Snakefile"), "-j2", "-q", "--configfile", str(config),
            "--directory", str(work), *([] if fresh else ["--forceall"]), *targets]
     t0 = time.perf_counter()
