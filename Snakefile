@@ -18,11 +18,12 @@ sys.path.insert(0, str(REPO / "src"))
 
 # `snakemake --report`: runs nothing; only it reads the captions' verdicts (common.smk)
 REPORT = any(a == "--report" or a.startswith("--report=") for a in sys.argv)
-if REPORT:
+if workflow.is_main_process:
     # Snakemake's run records (job start and end times) live in .snakemake/, which a
     # clone does not have: the report then warns once per output file (about 360
-    # lines) and shows every result all the same. One line says it instead.
-    from nlsph.publish.report import quiet_missing_metadata
+    # lines), and a dry run lists ~140 rules "with missing metadata" that freshness never
+    # reads (it comes from the stamps). One line says each instead.
+    from nlsph.pipeline.runner.patches import quiet_missing_metadata
 
     quiet_missing_metadata()
 

@@ -90,34 +90,3 @@ def rst_text(text: str) -> str:
     for ch in ("\\", "*", "`", "|", "_"):
         text = text.replace(ch, "\\" + ch)
     return text
-
-
-class _MissingMetadata:
-    """A logging filter that drops Snakemake's per-file "Missing metadata" warnings of a
-    report and says once, at the first, how many it drops (see quiet_missing_metadata)."""
-
-    PREFIX = "Missing metadata for file"
-
-    def __init__(self):
-        self.dropped = 0
-
-    def filter(self, record) -> bool:
-        if not str(record.getMessage()).startswith(self.PREFIX):
-            return True
-        self.dropped += 1
-        if self.dropped == 1:
-            record.msg = ("The report shows no job run times: Snakemake's run records "
-                          "(.snakemake/metadata) are not part of the archive.")
-            record.args = ()
-            return True
-        return False
-
-
-def quiet_missing_metadata():
-    """Replace Snakemake's "Missing metadata for file ..." warning, one per output file of
-    an archive whose run records stayed on another machine, by one line; returns the filter."""
-    import logging
-
-    f = _MissingMetadata()
-    logging.getLogger("snakemake.logging").addFilter(f)
-    return f

@@ -70,3 +70,45 @@ def limit_reevaluation_timers(scheduler_cls=None, installed: str | None = None) 
     _schedule_reevalutation._nlsph_single_timer = True
     scheduler_cls._schedule_reevalutation = _schedule_reevalutation
     return True
+
+
+class _MissingMetadata:
+    """A logging filter for Snakemake's messages about its run records (.snakemake/metadata),
+    which an archive on a fresh clone does not have (see quiet_missing_metadata)."""
+
+    PREFIX = "Missing metadata for file"
+    DRY_RUN = "jobs have missing provenance/metadata"
+
+    def __init__(self):
+        self.dropped = 0
+
+    def filter(self, record) -> bool:
+        msg = str(record.getMessage())
+        if self.DRY_RUN in msg:
+            n = msg.split(" ", 1)[0]
+            record.msg = (f"{n} jobs have no Snakemake run records (.snakemake/metadata); this pipeline "
+                          "decides freshness from its stamps (results/stamps), so none are needed.")
+            record.args = ()
+            return True
+        if not msg.startswith(self.PREFIX):
+            return True
+        self.dropped += 1
+        if self.dropped == 1:
+            record.msg = ("The report shows no job run times: Snakemake's run records "
+                          "(.snakemake/metadata) are not part of the archive.")
+            record.args = ()
+            return True
+        return False
+
+
+def quiet_missing_metadata():
+    """Replace Snakemake's messages about missing run records by one line each: the
+    report's "Missing metadata for file ..." warning (one per output file of an archive
+    whose run records stayed on another machine) and a dry run's list of ~140 rules "with
+    missing metadata", which this pipeline does not use (freshness comes from the stamps).
+    Returns the filter."""
+    import logging
+
+    f = _MissingMetadata()
+    logging.getLogger("snakemake.logging").addFilter(f)
+    return f
