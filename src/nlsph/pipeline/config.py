@@ -173,6 +173,15 @@ def load_config(configfiles, overrides: dict, default: Path) -> dict:
     return cfg
 
 
+def _plain(v) -> bool:
+    return isinstance(v, (int, float, str)) and not isinstance(v, bool)
+
+
+def _set_key(v):
+    """A value as a set member: 1 and 1.0 are the same level."""
+    return float(v) if isinstance(v, (int, float)) else v
+
+
 def duplicates(obj, path=()) -> list[tuple[str, object]]:
     """(dotted key, value) of every list of plain values (numbers, strings) in ``obj``
     that holds a value twice: levels, parameters and labels of a configuration are
@@ -184,21 +193,11 @@ def duplicates(obj, path=()) -> list[tuple[str, object]]:
         for k, v in obj.items():
             out += duplicates(v, (*path, k))
     elif isinstance(obj, list):
-        plain = [v for v in obj if isinstance(v, (int, float, str)) and not isinstance(v, bool)]
-        vectors = obj and all(isinstance(v, list) and v and all(
-            isinstance(x, (int, float, str)) and not isinstance(x, bool) for x in v) for v in obj)
-        if vectors:
+        vectors = obj and all(isinstance(v, list) and v and all(map(_plain, v)) for v in obj)
+        if vectors or all(map(_plain, obj)):
             seen = set()
             for v in obj:
-                key = tuple(float(x) if isinstance(x, (int, float)) else x for x in v)
-                if key in seen:
-                    out.append((_key(path), v))
-                    break
-                seen.add(key)
-        elif len(plain) == len(obj):
-            seen = set()
-            for v in plain:
-                key = float(v) if isinstance(v, (int, float)) else v
+                key = tuple(map(_set_key, v)) if vectors else _set_key(v)
                 if key in seen:
                     out.append((_key(path), v))
                     break

@@ -1036,12 +1036,14 @@ def readme_block(results) -> str:
 
 
 def _short_measure(r, series) -> str:
-    """Order range (finest-level fit) of a claim's own series and the count of its checks."""
+    """Order range (finest-level fit) of a claim's own series, or what its checks found."""
+    import pandas as pd
+
     parts = []
     if series is not None:
         own = series[(series["claim"] == r["id"]) & series["owner"].astype(str).isin(["True", "true", "1"])]
-        fin = pd_numeric(own["order_finest"]) if len(own) else None
-        if fin is not None and len(fin.dropna()):
+        fin = pd.to_numeric(own["order_finest"], errors="coerce").dropna()
+        if len(fin):
             lo, hi = fin.min(), fin.max()
             parts.append(f"order {lo:.2f}" if abs(hi - lo) < 5e-3 else f"order {lo:.2f} to {hi:.2f}")
     if not parts:
@@ -1051,12 +1053,6 @@ def _short_measure(r, series) -> str:
         parts.append("checks: " + ("hold" if r["outcome"] in ("holds", "holds, sharper than stated",
                                                                "as predicted") else str(r["outcome"])))
     return "; ".join(parts)
-
-
-def pd_numeric(col):
-    import pandas as pd
-
-    return pd.to_numeric(col, errors="coerce")
 
 
 def _measured(r) -> str:
